@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(multizoom VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MULTIZOOM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MULTIZOOM_NATIVE "Optimise for the build machine CPU (-march=native)" ON)
+option(MULTIZOOM_BUILD_TESTS "Build the unit tests" ON)
+option(MULTIZOOM_BUILD_BENCH "Build the benchmarks" ON)
+
+# Everything comes from Debian packages (scripts/install-deps); nothing is downloaded.
+find_package(OpenMP REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+
+add_library(multizoom_warnings INTERFACE)
+target_compile_options(multizoom_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -fno-math-errno)
+if(MULTIZOOM_NATIVE)
+  target_compile_options(multizoom_warnings INTERFACE -march=native)
+endif()
+if(MULTIZOOM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(cmake/GitRevision.cmake)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(MULTIZOOM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MULTIZOOM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,7 @@
+add_executable(multizoom multizoom/main.cpp multizoom/cmd_run.cpp multizoom/cmd_accel.cpp
+               multizoom/cmd_ic.cpp multizoom/cmd_info.cpp)
+target_link_libraries(multizoom PRIVATE multizoom_leapfrog multizoom_ics multizoom_io
+                      multizoom_gravity multizoom_config multizoom_core CLI11::CLI11
+                      multizoom_warnings)
+# The executable sits at the top of the build directory (the interface contract).
+set_target_properties(multizoom PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

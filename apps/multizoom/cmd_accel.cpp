@@ -1,0 +1,66 @@
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "multizoom/core/error.hpp"
+#include "multizoom/core/timers.hpp"
+#include "multizoom/gravity/direct.hpp"
+#include "multizoom/io/snapshot.hpp"
+#include "multizoom/leapfrog/run_config.hpp"
+
+namespace multizoom::app {
+
+Action add_accel(CLI::App& app) {
+  struct Opts {
+    std::string config, snapshot, output;
+    std::vector<std::string> sets;
+    bool direct = false;
+    long long threads = -1;
+  };
+  auto o = std::make_shared<Opts>();
+  CLI::App* c = app.add_subcommand(
+      "accel", "Compute the acceleration and potential of every particle of a snapshot");
+  c->add_option("CONFIG", o->config, "configuration (its gravity, box and units sections are used)")
+      ->required();
+  c->add_option("--snapshot", o->snapshot, "input snapshot or IC file (HDF5)")->required();
+  c->add_option("--output", o->output, "output file (HDF5): PartTypeN/{ParticleIDs,Acceleration,"
+                                       "Potential}")
+      ->required();
+  c->add_flag("--direct", o->direct, "direct summation (the reference; currently the only solver)");
+  c->add_option("--set", o->sets, "override a key: section.key=value (repeatable)");
+  c->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::Range(1, 4096));
+  return [o]() {
+    const YAML::Node root = config::load_file(o->config);
+    const YAML::Node used = config::validate(leapfrog::accel_schema(), root, o->config, o->sets);
+    const Units units = leapfrog::parse_units(used["units"], o->config);
+    gravity::Params gp = gravity::parse(used["gravity"], units.G, o->config);
+    if (!gp.enabled)
+      throw InputError(fmt::format("{}: gravity.enabled is false: nothing to compute", o->config));
+    const bool periodic = used["box"]["periodic"].as<bool>();
+    if (periodic)
+      throw InputError(fmt::format("{}: box.periodic: periodic accelerations need the Ewald "
+                                   "summation, which arrives with the tree gravity solver",
+                                   o->config));
+    if (o->threads > 0) set_threads(o->threads);
+    else set_threads(used["threads"].as<long long>());
+    io::Snapshot snap = io::read_snapshot(o->snapshot);
+    auto solver = gravity::make_solver(gp);
+    const double t0 = wall_seconds();
+    gravity::compute_self_gravity(*solver, snap.particles);
+    const double t1 = wall_seconds();
+    io::WriteInfo w;
+    w.time = snap.info.time;
+    w.redshift = snap.info.redshift;
+    w.box = snap.info.box;
+    w.units = units;
+    w.numbers = {{"Softening", gp.softening}};
+    w.strings = {{"GravitySolver", solver->name()}, {"SofteningKernel", "plummer"}};
+    io::write_accelerations(o->output, snap.particles, w);
+    const double n = static_cast<double>(snap.particles.size());
+    std::fprintf(stderr, "accel: %zu particles by %s summation in %.3f s (%.3g pairs/s)\n",
+                 snap.particles.size(), solver->name().c_str(), t1 - t0,
+                 t1 > t0 ? n * (n - 1) / (t1 - t0) : 0.0);
+    return 0;
+  };
+}
+
+}  // namespace multizoom::app

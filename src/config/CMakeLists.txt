@@ -1,0 +1,3 @@
+add_library(multizoom_config schema.cpp)
+target_include_directories(multizoom_config PUBLIC include)
+target_link_libraries(multizoom_config PUBLIC multizoom_core yaml-cpp PRIVATE multizoom_warnings)

@@ -1,0 +1,3 @@
+add_library(multizoom_gravity params.cpp direct.cpp)
+target_include_directories(multizoom_gravity PUBLIC include)
+target_link_libraries(multizoom_gravity PUBLIC multizoom_core multizoom_config PRIVATE multizoom_warnings)

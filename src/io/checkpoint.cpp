@@ -1,0 +1,103 @@
+#include "multizoom/io/checkpoint.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "h5.hpp"
+#include "multizoom/core/error.hpp"
+#include "multizoom/core/version.hpp"
+
+namespace multizoom::io {
+
+namespace {
+// Name and member pointer of every double array that a checkpoint carries.
+struct Field {
+  const char* name;
+  std::vector<double> Particles::*member;
+};
+constexpr Field kFields[] = {{"x", &Particles::x},     {"y", &Particles::y},
+                             {"z", &Particles::z},     {"vx", &Particles::vx},
+                             {"vy", &Particles::vy},   {"vz", &Particles::vz},
+                             {"ax", &Particles::ax},   {"ay", &Particles::ay},
+                             {"az", &Particles::az},   {"pot", &Particles::pot},
+                             {"mass", &Particles::mass}};
+}  // namespace
+
+std::string checkpoint_name(std::uint64_t step) { return fmt::format("checkpoint_{:010d}.hdf5", step); }
+
+void write_checkpoint(const std::filesystem::path& file, const Particles& p, const RunState& s) {
+  const std::string final_path = file.string();
+  const std::string tmp = final_path + ".tmp";
+  try {
+    h5::Handle f = h5::create(tmp);
+    h5::Handle st = h5::create_group(f.get(), "State");
+    h5::write_attr(st.get(), "Step", static_cast<std::int64_t>(s.step));
+    h5::write_attr(st.get(), "Time", s.time);
+    h5::write_attr(st.get(), "NextOutput", static_cast<std::int64_t>(s.next_output));
+    h5::write_attr(st.get(), "WallSeconds", s.wall_s);
+    h5::write_attr(st.get(), "Threads", s.threads);
+    h5::write_attr(st.get(), "Configuration", s.config_yaml);
+    h5::write_attr(st.get(), "CodeVersion", code_version());
+    h5::Handle g = h5::create_group(f.get(), "Particles");
+    const hsize_t n = p.size();
+    for (const auto& fld : kFields) h5::write_doubles(g.get(), fld.name, (p.*fld.member).data(), n, 1);
+    h5::write_u64(g.get(), "id", p.id.data(), n);
+    h5::write_u8(g.get(), "type", p.type.data(), n);
+    h5::commit(f, tmp, final_path);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+}
+
+Particles read_checkpoint(const std::filesystem::path& file, RunState& s) {
+  const std::string name = file.string();
+  h5::Handle f = h5::open_read(name);
+  if (!h5::exists(f.get(), "State") || !h5::exists(f.get(), "Particles"))
+    throw InputError(fmt::format("{}: not a multizoom checkpoint (groups /State and /Particles "
+                                 "expected)", name));
+  h5::Handle st = h5::open_group(f.get(), "State");
+  const std::string what = name + ": /State";
+  s.step = static_cast<std::uint64_t>(h5::read_attr_doubles(st.get(), "Step", what).at(0));
+  s.time = h5::read_attr_doubles(st.get(), "Time", what).at(0);
+  s.next_output = static_cast<std::uint64_t>(h5::read_attr_doubles(st.get(), "NextOutput", what).at(0));
+  s.wall_s = h5::read_attr_doubles(st.get(), "WallSeconds", what).at(0);
+  s.threads = static_cast<std::int64_t>(h5::read_attr_doubles(st.get(), "Threads", what).at(0));
+  s.config_yaml = h5::read_attr_string(st.get(), "Configuration", what);
+  h5::Handle g = h5::open_group(f.get(), "Particles");
+  const std::string pw = name + ": /Particles";
+  Particles p;
+  for (const auto& fld : kFields) p.*fld.member = h5::read_doubles(g.get(), fld.name, pw);
+  p.id = h5::read_u64(g.get(), "id", pw);
+  p.type = h5::read_u8(g.get(), "type", pw);
+  for (const auto& fld : kFields)
+    if ((p.*fld.member).size() != p.id.size())
+      throw InputError(fmt::format("{}/{}: length differs from /Particles/id", pw, fld.name));
+  if (p.type.size() != p.id.size())
+    throw InputError(fmt::format("{}/type: length differs from /Particles/id", pw));
+  return p;
+}
+
+std::filesystem::path resolve_checkpoint(const std::filesystem::path& arg) {
+  std::error_code ec;
+  if (!std::filesystem::exists(arg, ec))
+    throw InputError(fmt::format("--restart {}: no such file or directory", arg.string()));
+  if (!std::filesystem::is_directory(arg, ec)) return arg;
+  std::filesystem::path dir = arg;
+  if (std::filesystem::is_directory(arg / "checkpoints", ec)) dir = arg / "checkpoints";
+  std::vector<std::filesystem::path> found;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string fname = e.path().filename().string();
+    if (fname.starts_with("checkpoint_") && fname.ends_with(".hdf5")) found.push_back(e.path());
+  }
+  if (found.empty())
+    throw InputError(fmt::format("--restart {}: no checkpoint_*.hdf5 found in {}", arg.string(),
+                                 dir.string()));
+  // Zero-padded step numbers sort lexicographically.
+  std::sort(found.begin(), found.end());
+  return found.back();
+}
+
+}  // namespace multizoom::io

@@ -1,0 +1,35 @@
+#pragma once
+/// Checkpoints: the complete state of a run in full precision (HDF5), so that a restarted run ends
+/// bit for bit where an unbroken one would. Written atomically.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "multizoom/core/particles.hpp"
+
+namespace multizoom::io {
+
+/// Scalars of the run state besides the particles.
+struct RunState {
+  std::uint64_t step = 0;         ///< steps completed
+  double time = 0.0;              ///< current simulation time
+  std::uint64_t next_output = 0;  ///< index into the sorted output times of the next snapshot
+  double wall_s = 0.0;            ///< wall seconds spent so far (for timeline continuity)
+  std::int64_t threads = 1;       ///< OpenMP threads of the run (bit-for-bit needs the same count)
+  std::string config_yaml;        ///< the configuration used, as YAML text
+};
+
+/// Writes a checkpoint file (FILE.tmp, then rename). Throws RunError.
+void write_checkpoint(const std::filesystem::path& file, const Particles& p, const RunState& s);
+
+/// Reads a checkpoint file written by write_checkpoint. Throws InputError naming file and dataset.
+Particles read_checkpoint(const std::filesystem::path& file, RunState& s);
+
+/// File name of the checkpoint after `step` steps: checkpoint_STEP.hdf5 (zero-padded to 10).
+std::string checkpoint_name(std::uint64_t step);
+
+/// Resolves a --restart argument: a checkpoint file, or a directory (an output dir or its
+/// checkpoints/ folder) whose newest checkpoint is returned. Throws InputError if none.
+std::filesystem::path resolve_checkpoint(const std::filesystem::path& arg);
+
+}  // namespace multizoom::io

@@ -1,0 +1,63 @@
+#pragma once
+/// HDF5 snapshots and initial conditions in the GADGET-4 layout (see docs/io.md): read with
+/// validation, written atomically (temporary name, then rename).
+#include <array>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "multizoom/core/particles.hpp"
+#include "multizoom/core/units.hpp"
+
+namespace multizoom::io {
+
+/// Header and unit information of a snapshot file.
+struct SnapshotInfo {
+  double time = 0.0;                   ///< /Header/Time
+  double redshift = 0.0;               ///< /Header/Redshift
+  std::array<double, 3> box{0, 0, 0};  ///< /Header/BoxSize (3 equal values for a cube)
+  std::array<double, kNumTypes> mass_table{};  ///< /Header/MassTable
+  bool has_units = false;              ///< a unit system was found in /Parameters or /Units
+  Units units;                         ///< that unit system
+};
+
+/// A snapshot read into memory.
+struct Snapshot {
+  Particles particles;  ///< particles, type by type in file order
+  SnapshotInfo info;    ///< header
+};
+
+/// Reads a GADGET-4 layout HDF5 file: masses from MassTable where `Masses` is absent, float32 or
+/// float64 vectors, 32 or 64 bit IDs, header arrays of any length up to 6. Validates shapes,
+/// finiteness, positive masses and unique IDs. Throws InputError naming file and dataset.
+Snapshot read_snapshot(const std::filesystem::path& file);
+
+/// Checks that every position lies inside the periodic box [0, L) per axis; positions exactly at
+/// L (rounding of single-precision files) are wrapped to 0. Throws InputError naming the file.
+void check_inside_box(Particles& p, const std::array<double, 3>& box, const std::string& file);
+
+/// What a snapshot records besides the particles.
+struct WriteInfo {
+  double time = 0.0;                      ///< simulation time (scale factor when comoving)
+  double redshift = 0.0;                  ///< redshift (0 when not comoving)
+  std::array<double, 3> box{0, 0, 0};     ///< box size; all zero for an isolated run
+  Units units;                            ///< unit system, written to /Parameters and /Units
+  std::vector<std::pair<std::string, double>> numbers;        ///< extra /Parameters attributes
+  std::vector<std::pair<std::string, std::string>> strings;  ///< extra /Parameters attributes
+  bool with_gravity = true;               ///< also write Acceleration and Potential
+};
+
+/// Writes particles in the GADGET-4 layout: groups PartTypeN with Coordinates, Velocities,
+/// ParticleIDs, Masses (float64 / uint64). Atomic: written as FILE.tmp then renamed.
+void write_snapshot(const std::filesystem::path& file, const Particles& p, const WriteInfo& info);
+
+/// Writes the output of `multizoom accel`: per PartTypeN group, ParticleIDs, Acceleration (N x 3)
+/// and Potential (N). Atomic.
+void write_accelerations(const std::filesystem::path& file, const Particles& p,
+                         const WriteInfo& info);
+
+/// Human-readable summary of any HDF5 file multizoom writes or reads (for `multizoom info`).
+std::string describe_file(const std::filesystem::path& file);
+
+}  // namespace multizoom::io

@@ -1,0 +1,30 @@
+#pragma once
+/// timeline.csv: one row per sampled step with energies and momenta of the whole system.
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+
+#include "multizoom/core/particles.hpp"
+
+namespace multizoom::leapfrog {
+
+/// Writer of timeline.csv (columns step,time,dt,E_kin,E_pot,E_therm,E_total,p_x,p_y,p_z,wall_s,
+/// sum_m_abs_v). Values are printed with 17 significant digits, so they round-trip exactly.
+class Timeline {
+ public:
+  /// Opens `file` fresh, or, when `restart_step` >= 0, keeps the rows of steps <= restart_step of
+  /// an existing file and appends after them. Throws RunError.
+  Timeline(const std::filesystem::path& file, long long restart_step);
+  ~Timeline();
+  Timeline(const Timeline&) = delete;
+  Timeline& operator=(const Timeline&) = delete;
+  /// Appends one row.
+  void row(std::uint64_t step, double time, double dt, const Diagnostics& d, double wall_s);
+  /// Flushes buffered rows to disk.
+  void flush();
+
+ private:
+  std::FILE* f_ = nullptr;
+};
+
+}  // namespace multizoom::leapfrog

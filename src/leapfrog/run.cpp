@@ -1,0 +1,257 @@
+#include "multizoom/leapfrog/run.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "multizoom/core/error.hpp"
+#include "multizoom/core/morton.hpp"
+#include "multizoom/core/timers.hpp"
+#include "multizoom/gravity/direct.hpp"
+#include "multizoom/io/checkpoint.hpp"
+#include "multizoom/io/snapshot.hpp"
+#include "multizoom/leapfrog/progress.hpp"
+#include "multizoom/leapfrog/stepping.hpp"
+#include "multizoom/leapfrog/timeline.hpp"
+
+namespace multizoom::leapfrog {
+
+Particles load_initial_conditions(const RunConfig& c, std::array<double, 3>& box) {
+  io::Snapshot snap = io::read_snapshot(c.ics_file);
+  box = c.box ? *c.box : snap.info.box;
+  if (c.periodic) {
+    for (int d = 0; d < 3; ++d)
+      if (!(box[d] > 0))
+        throw InputError(fmt::format("{}: box.periodic is true but no box size is known (set "
+                                     "box.size or write /Header/BoxSize in {})", c.origin,
+                                     c.ics_file.string()));
+    io::check_inside_box(snap.particles, box, c.ics_file.string());
+  }
+  if (snap.particles.size() == 0)
+    throw InputError(fmt::format("{}: the file holds no particles", c.ics_file.string()));
+  return std::move(snap.particles);
+}
+
+namespace {
+
+// Everything a step needs, bundled so the loop below stays readable.
+struct Context {
+  const RunConfig& c;
+  std::array<double, 3> box{};
+  std::unique_ptr<gravity::Solver> solver;
+  PhaseTimers timers;
+};
+
+void compute_forces(Context& ctx, Particles& p) {
+  ScopedPhase t(ctx.timers, "gravity");
+  if (ctx.c.gravity.enabled)
+    gravity::compute_self_gravity(*ctx.solver, p);
+  else
+    gravity::clear_gravity(p);
+}
+
+void kick(Particles& p, double h) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for simd schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    p.vx[i] += h * p.ax[i];
+    p.vy[i] += h * p.ay[i];
+    p.vz[i] += h * p.az[i];
+  }
+}
+
+void drift(Particles& p, double h, const std::array<double, 3>& box, bool periodic) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for simd schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    p.x[i] += h * p.vx[i];
+    p.y[i] += h * p.vy[i];
+    p.z[i] += h * p.vz[i];
+  }
+  if (!periodic) return;
+  auto wrap = [](double v, double l) {
+    v -= l * std::floor(v / l);
+    return v >= l ? v - l : v;  // floor rounding can leave v == l
+  };
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    p.x[i] = wrap(p.x[i], box[0]);
+    p.y[i] = wrap(p.y[i], box[1]);
+    p.z[i] = wrap(p.z[i], box[2]);
+  }
+}
+
+io::WriteInfo write_info(const Context& ctx, double time) {
+  io::WriteInfo w;
+  w.time = time;
+  w.box = ctx.box;
+  w.units = ctx.c.units;
+  w.numbers = {{"Softening", ctx.c.gravity.softening},
+               {"TimeStep", ctx.c.dt},
+               {"PeriodicBoundariesOn", ctx.c.periodic ? 1.0 : 0.0},
+               {"SelfGravityOn", ctx.c.gravity.enabled ? 1.0 : 0.0}};
+  w.strings = {{"SofteningKernel", "plummer"}, {"GravitySolver", ctx.solver->name()}};
+  return w;
+}
+
+void bounding_cube(const Particles& p, std::array<double, 3>& lo, double& size) {
+  double mn[3] = {INFINITY, INFINITY, INFINITY}, mx[3] = {-INFINITY, -INFINITY, -INFINITY};
+  const std::vector<double>* c[3] = {&p.x, &p.y, &p.z};
+  for (int d = 0; d < 3; ++d)
+    for (double v : *c[d]) {
+      mn[d] = std::min(mn[d], v);
+      mx[d] = std::max(mx[d], v);
+    }
+  size = std::max({mx[0] - mn[0], mx[1] - mn[1], mx[2] - mn[2]}) * (1 + 1e-12) + 1e-300;
+  lo = {mn[0], mn[1], mn[2]};
+}
+
+void prune_checkpoints(const std::filesystem::path& dir, std::int64_t keep) {
+  std::vector<std::filesystem::path> found;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const auto name = e.path().filename().string();
+    if (name.starts_with("checkpoint_") && name.ends_with(".hdf5")) found.push_back(e.path());
+  }
+  std::sort(found.begin(), found.end());
+  for (std::size_t i = 0; i + static_cast<std::size_t>(keep) < found.size(); ++i)
+    std::filesystem::remove(found[i], ec);
+}
+
+}  // namespace
+
+long long run(const RunConfig& c, const std::optional<std::filesystem::path>& restart) {
+  const double wall0 = wall_seconds();
+  Context ctx{c, {}, gravity::make_solver(c.gravity), {}};
+  const int threads = omp_get_max_threads();
+
+  Particles p;
+  io::RunState state;
+  bool restarted = false;
+  {
+    ScopedPhase t(ctx.timers, "read input");
+    if (restart) {
+      p = io::read_checkpoint(*restart, state);
+      restarted = true;
+      // The box and validation come from the ICs' header unless box.size is set.
+      ctx.box = c.box ? *c.box : std::array<double, 3>{0, 0, 0};
+      if (!c.box && c.periodic) load_initial_conditions(c, ctx.box);
+      if (state.threads != threads)
+        std::fprintf(stderr,
+                     "warning: checkpoint written with %lld threads, restarting with %d: results "
+                     "will not be bit-for-bit identical to an unbroken run\n",
+                     static_cast<long long>(state.threads), threads);
+    } else {
+      p = load_initial_conditions(c, ctx.box);
+      state.time = c.t_begin;
+    }
+  }
+
+  // Everything validated: now create outputs.
+  std::error_code ec;
+  std::filesystem::create_directories(c.out_dir / "checkpoints", ec);
+  if (ec) throw RunError(fmt::format("{}: cannot create output folder: {}", c.out_dir.string(), ec.message()));
+  config::write_yaml(c.used, c.out_dir / "used_parameters.yaml");
+  YAML::Emitter em;
+  em << c.used;
+  state.config_yaml = em.c_str();
+  state.threads = threads;
+
+  TimeGrid grid{c.t_begin, c.dt, c.t_end, c.out_times};
+  std::fprintf(stderr, "multizoom run: %zu particles, %s gravity (%s), %d threads, t = %g -> %g, dt = %g%s\n",
+               p.size(), ctx.solver->name().c_str(), c.units.describe().c_str(), threads, state.time,
+               c.t_end, c.dt, restarted ? " (restarted)" : "");
+
+  if (!restarted) {
+    // Morton order in memory: the hook the tree builds on (deterministic stable sort).
+    std::array<double, 3> lo{};
+    double size = 0;
+    if (c.periodic) {
+      lo = {0, 0, 0};
+      size = std::max({ctx.box[0], ctx.box[1], ctx.box[2]});
+    } else {
+      bounding_cube(p, lo, size);
+    }
+    morton_reorder(p, lo, size);
+    compute_forces(ctx, p);
+  }
+
+  Timeline timeline(c.out_dir / "timeline.csv", restarted ? static_cast<long long>(state.step) : -1);
+  const double wall_offset = state.wall_s;
+  auto wall_now = [&] { return wall_offset + wall_seconds() - wall0; };
+  auto record = [&](double dt_used) {
+    ScopedPhase t(ctx.timers, "diagnostics");
+    timeline.row(state.step, state.time, dt_used, diagnostics(p), wall_now());
+  };
+  auto write_due_snapshots = [&]() {
+    // Outputs due now that have not been written yet (state.next_output tracks them).
+    std::size_t i = state.next_output;
+    while (grid.output_due(i, state.time)) {
+      ScopedPhase t(ctx.timers, "snapshots");
+      const auto name = c.out_dir / fmt::format("snapshot_{:04d}.hdf5", i);
+      io::write_snapshot(name, p, write_info(ctx, state.time));
+      ++i;
+    }
+    state.next_output = i;
+  };
+  auto checkpoint = [&]() {
+    ScopedPhase t(ctx.timers, "checkpoints");
+    timeline.flush();
+    state.wall_s = wall_now();
+    io::write_checkpoint(c.out_dir / "checkpoints" / io::checkpoint_name(state.step), p, state);
+    prune_checkpoints(c.out_dir / "checkpoints", c.checkpoint_keep);
+  };
+
+  if (!restarted) {
+    record(0.0);
+    state.next_output = 0;
+    write_due_snapshots();
+  } else {
+    state.next_output = grid.next_output(state.time);
+  }
+
+  Progress progress(grid.steps_left(state.time));
+  long long steps = 0;
+  double last_ckpt_wall = wall_seconds();
+  while (!grid.finished(state.time)) {
+    const double t_next = grid.next_stop(state.time);
+    const double h = t_next - state.time;
+    {
+      ScopedPhase t(ctx.timers, "kick/drift");
+      kick(p, 0.5 * h);
+      drift(p, h, ctx.box, c.periodic);
+    }
+    compute_forces(ctx, p);
+    {
+      ScopedPhase t(ctx.timers, "kick/drift");
+      kick(p, 0.5 * h);
+    }
+    state.time = t_next;
+    ++state.step;
+    ++steps;
+    const bool due = grid.output_due(state.next_output, state.time);
+    if (due || state.step % static_cast<std::uint64_t>(c.timeline_every) == 0 ||
+        grid.finished(state.time))
+      record(h);
+    write_due_snapshots();
+    const bool step_ckpt = c.checkpoint_every > 0 &&
+                           state.step % static_cast<std::uint64_t>(c.checkpoint_every) == 0;
+    const bool wall_ckpt =
+        c.checkpoint_seconds > 0 && wall_seconds() - last_ckpt_wall >= c.checkpoint_seconds;
+    if ((step_ckpt || wall_ckpt) && !grid.finished(state.time)) {
+      checkpoint();
+      last_ckpt_wall = wall_seconds();
+    }
+    progress.update(state.step, state.time);
+  }
+  checkpoint();
+  timeline.flush();
+  progress.finish(state.step, state.time);
+  const double total = wall_seconds() - wall0;
+  std::fprintf(stderr, "%s", ctx.timers.table(total).c_str());
+  return steps;
+}
+
+}  // namespace multizoom::leapfrog

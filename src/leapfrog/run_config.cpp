@@ -1,0 +1,178 @@
+#include "multizoom/leapfrog/run_config.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "multizoom/core/error.hpp"
+
+namespace multizoom::leapfrog {
+
+namespace {
+
+using config::Key;
+using config::Kind;
+
+Key key(std::string name, Kind kind, std::optional<std::string> dflt, std::string help,
+        double min = -INFINITY, double max = INFINITY, bool min_exclusive = false) {
+  Key k;
+  k.name = std::move(name);
+  k.kind = kind;
+  k.dflt = std::move(dflt);
+  k.optional = !k.dflt.has_value();
+  k.min = min;
+  k.max = max;
+  k.min_exclusive = min_exclusive;
+  k.help = std::move(help);
+  return k;
+}
+
+Key required(std::string name, Kind kind, std::string help, double min = -INFINITY,
+             double max = INFINITY, bool min_exclusive = false) {
+  Key k = key(std::move(name), kind, std::nullopt, std::move(help), min, max, min_exclusive);
+  k.optional = false;
+  return k;
+}
+
+std::filesystem::path resolve(const std::filesystem::path& base, const std::string& p) {
+  std::filesystem::path path(p);
+  return (path.is_absolute() ? path : base / path).lexically_normal();
+}
+
+}  // namespace
+
+config::Schema run_schema() {
+  config::Schema s;
+  s.add({"ics", {required("file", Kind::String, "initial conditions, HDF5 in the GADGET-4 layout "
+                                                "(relative to the configuration file)")}});
+  s.add({"box",
+         {key("size", Kind::Triple, std::nullopt,
+              "box side, or [Lx, Ly, Lz]; defaults to the IC header BoxSize", 0.0, INFINITY, true),
+          key("periodic", Kind::Bool, "false", "periodic boundaries")}});
+  s.add({"units",
+         {key("G", Kind::Double, std::nullopt,
+              "Newton's constant in internal units (idealised runs); default 1 without a unit system",
+              0.0, INFINITY, true),
+          key("length_in_cm", Kind::Double, std::nullopt, "internal length unit in cm", 0.0,
+              INFINITY, true),
+          key("mass_in_g", Kind::Double, std::nullopt, "internal mass unit in g", 0.0, INFINITY,
+              true),
+          key("velocity_in_cm_per_s", Kind::Double, std::nullopt, "internal velocity unit in cm/s",
+              0.0, INFINITY, true)}});
+  s.add({"time",
+         {key("begin", Kind::Double, "0.0", "start time"),
+          required("end", Kind::Double, "end time"),
+          required("dt", Kind::Double, "fixed time step", 0.0, INFINITY, true)}});
+  s.add({"output",
+         {key("dir", Kind::String, "\"out\"", "output folder (relative to the configuration file)"),
+          key("times", Kind::DoubleList, std::nullopt,
+              "snapshot times; default: one snapshot at time.end"),
+          key("timeline_every", Kind::Int, "1", "steps between timeline.csv rows", 1.0)}});
+  s.add(gravity::schema());
+  s.add({"checkpoint",
+         {key("every_steps", Kind::Int, "1000", "steps between checkpoints (0: only at the end)", 0.0),
+          key("every_seconds", Kind::Double, "0.0",
+              "wall-clock seconds between checkpoints (0: off)", 0.0),
+          key("keep", Kind::Int, "2", "number of newest checkpoints kept", 1.0)}});
+  s.add({"", {key("threads", Kind::Int, "0", "OpenMP threads (0: OMP_NUM_THREADS or all cores)", 0.0,
+                  4096.0)}});
+  return s;
+}
+
+Units parse_units(const YAML::Node& u, const std::string& origin) {
+  const int n_cgs = (u["length_in_cm"] ? 1 : 0) + (u["mass_in_g"] ? 1 : 0) +
+                    (u["velocity_in_cm_per_s"] ? 1 : 0);
+  if (n_cgs != 0 && n_cgs != 3)
+    throw InputError(fmt::format("{}: units: give all three of length_in_cm, mass_in_g and "
+                                 "velocity_in_cm_per_s, or only G", origin));
+  if (n_cgs == 0) return Units::idealised(u["G"] ? u["G"].as<double>() : 1.0);
+  Units units = Units::from_cgs(u["length_in_cm"].as<double>(), u["mass_in_g"].as<double>(),
+                                u["velocity_in_cm_per_s"].as<double>());
+  if (u["G"] && std::abs(u["G"].as<double>() / units.G - 1.0) > 1e-6)
+    throw InputError(fmt::format("{}: units.G = {} contradicts the unit system (G = {:.8g} "
+                                 "there); give either G or the unit system", origin,
+                                 u["G"].as<double>(), units.G));
+  return units;
+}
+
+config::Schema accel_schema() {
+  config::Schema s = run_schema();
+  for (auto& sec : s.sections)
+    for (auto& k : sec.keys)
+      if (!k.dflt) k.optional = true;
+  return s;
+}
+
+RunConfig parse_run_config(const YAML::Node& root, const std::string& origin,
+                           const std::filesystem::path& base_dir,
+                           const std::vector<std::string>& overrides) {
+  RunConfig c;
+  c.origin = origin;
+  YAML::Node used = config::validate(run_schema(), root, origin, overrides);
+
+  c.ics_file = resolve(base_dir, used["ics"]["file"].as<std::string>());
+  used["ics"]["file"] = c.ics_file.string();
+
+  const YAML::Node box = used["box"];
+  if (box["size"]) {
+    if (box["size"].IsSequence())
+      c.box = {box["size"][0].as<double>(), box["size"][1].as<double>(), box["size"][2].as<double>()};
+    else
+      c.box = {box["size"].as<double>(), box["size"].as<double>(), box["size"].as<double>()};
+  }
+  c.periodic = box["periodic"].as<bool>();
+
+  c.units = parse_units(used["units"], origin);
+  if (!used["units"]["G"]) used["units"]["G"] = c.units.G;
+
+  c.t_begin = used["time"]["begin"].as<double>();
+  c.t_end = used["time"]["end"].as<double>();
+  c.dt = used["time"]["dt"].as<double>();
+  if (!(c.t_end > c.t_begin))
+    throw InputError(fmt::format("{}: time.end ({}) must be greater than time.begin ({})", origin,
+                                 c.t_end, c.t_begin));
+
+  c.out_dir = resolve(base_dir, used["output"]["dir"].as<std::string>());
+  used["output"]["dir"] = c.out_dir.string();
+  if (used["output"]["times"]) {
+    const YAML::Node t = used["output"]["times"];
+    if (t.IsSequence())
+      for (const auto& v : t) c.out_times.push_back(v.as<double>());
+    else
+      c.out_times.push_back(t.as<double>());
+    for (double v : c.out_times)
+      if (v < c.t_begin)
+        throw InputError(fmt::format("{}: output.times: {} is before time.begin ({})", origin, v,
+                                     c.t_begin));
+    std::sort(c.out_times.begin(), c.out_times.end());
+    if (std::adjacent_find(c.out_times.begin(), c.out_times.end()) != c.out_times.end())
+      throw InputError(fmt::format("{}: output.times: a time appears twice", origin));
+  } else {
+    c.out_times = {c.t_end};
+  }
+  c.timeline_every = used["output"]["timeline_every"].as<std::int64_t>();
+
+  c.gravity = gravity::parse(used["gravity"], c.units.G, origin);
+  c.checkpoint_every = used["checkpoint"]["every_steps"].as<std::int64_t>();
+  c.checkpoint_seconds = used["checkpoint"]["every_seconds"].as<double>();
+  c.checkpoint_keep = used["checkpoint"]["keep"].as<std::int64_t>();
+  c.threads = used["threads"].as<std::int64_t>();
+
+  if (c.periodic && c.gravity.enabled)
+    throw InputError(fmt::format(
+        "{}: box.periodic: periodic self-gravity needs the Ewald summation, which arrives with the "
+        "tree gravity solver; run isolated (box.periodic: false) or with gravity.enabled: false",
+        origin));
+  c.used = used;
+  return c;
+}
+
+RunConfig load_run_config(const std::filesystem::path& file,
+                          const std::vector<std::string>& overrides) {
+  const YAML::Node root = config::load_file(file);
+  const auto base = std::filesystem::absolute(file).parent_path();
+  return parse_run_config(root, file.string(), base, overrides);
+}
+
+}  // namespace multizoom::leapfrog
