@@ -4,6 +4,7 @@
 #include "multizoom/core/error.hpp"
 #include "multizoom/core/timers.hpp"
 #include "multizoom/gravity/direct.hpp"
+#include "multizoom/gravity/tree.hpp"
 #include "multizoom/io/snapshot.hpp"
 #include "multizoom/leapfrog/run_config.hpp"
 
@@ -25,7 +26,9 @@ Action add_accel(CLI::App& app) {
   c->add_option("--output", o->output, "output file (HDF5): PartTypeN/{ParticleIDs,Acceleration,"
                                        "Potential}")
       ->required();
-  c->add_flag("--direct", o->direct, "direct summation (the reference; currently the only solver)");
+  c->add_flag("--direct", o->direct,
+              "direct summation (the reference; with the Ewald correction when periodic) instead of "
+              "the configured gravity.method");
   c->add_option("--set", o->sets, "override a key: section.key=value (repeatable)");
   c->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::Range(1, 4096));
   return [o]() {
@@ -36,13 +39,25 @@ Action add_accel(CLI::App& app) {
     if (!gp.enabled)
       throw InputError(fmt::format("{}: gravity.enabled is false: nothing to compute", o->config));
     const bool periodic = used["box"]["periodic"].as<bool>();
-    if (periodic)
-      throw InputError(fmt::format("{}: box.periodic: periodic accelerations need the Ewald "
-                                   "summation, which arrives with the tree gravity solver",
-                                   o->config));
     if (o->threads > 0) set_threads(o->threads);
     else set_threads(used["threads"].as<long long>());
     io::Snapshot snap = io::read_snapshot(o->snapshot);
+    if (periodic) {
+      std::array<double, 3> box = snap.info.box;
+      if (used["box"]["size"]) {
+        const YAML::Node b = used["box"]["size"];
+        box = b.IsSequence() ? std::array<double, 3>{b[0].as<double>(), b[1].as<double>(),
+                                                     b[2].as<double>()}
+                             : std::array<double, 3>{b.as<double>(), b.as<double>(), b.as<double>()};
+      }
+      if (!(box[0] > 0) || box[0] != box[1] || box[1] != box[2])
+        throw InputError(fmt::format("{}: box.periodic: periodic gravity needs a cubic box (box.size "
+                                     "or /Header/BoxSize of {}), got [{}, {}, {}]", o->config,
+                                     o->snapshot, box[0], box[1], box[2]));
+      io::check_inside_box(snap.particles, box, o->snapshot);
+      gp.box = box[0];
+    }
+    if (o->direct) gp.method = "direct";
     auto solver = gravity::make_solver(gp);
     const double t0 = wall_seconds();
     gravity::compute_self_gravity(*solver, snap.particles);
@@ -56,9 +71,19 @@ Action add_accel(CLI::App& app) {
     w.strings = {{"GravitySolver", solver->name()}, {"SofteningKernel", "plummer"}};
     io::write_accelerations(o->output, snap.particles, w);
     const double n = static_cast<double>(snap.particles.size());
-    std::fprintf(stderr, "accel: %zu particles by %s summation in %.3f s (%.3g pairs/s)\n",
-                 snap.particles.size(), solver->name().c_str(), t1 - t0,
-                 t1 > t0 ? n * (n - 1) / (t1 - t0) : 0.0);
+    std::fprintf(stderr, "accel: %zu particles by %s%s in %.3f s (%.3g particles/s)\n",
+                 snap.particles.size(), solver->name().c_str(), periodic ? " + Ewald" : "", t1 - t0,
+                 t1 > t0 ? n / (t1 - t0) : 0.0);
+    if (const auto* tree = dynamic_cast<const gravity::TreeSolver*>(solver.get())) {
+      const auto& st = tree->stats();
+      std::fprintf(stderr,
+                   "accel: tree build %.3f s, walk %.3f s; %llu nodes, %llu groups; per particle "
+                   "%.0f node and %.0f particle interactions\n",
+                   st.build_s, st.walk_s, static_cast<unsigned long long>(st.nodes),
+                   static_cast<unsigned long long>(st.groups),
+                   static_cast<double>(st.cell_interactions) / n,
+                   static_cast<double>(st.particle_interactions) / n);
+    }
     return 0;
   };
 }

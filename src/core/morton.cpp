@@ -1,3 +1,4 @@
+#include "multizoom/core/parallel.hpp"
 #include "multizoom/core/morton.hpp"
 
 #include <algorithm>
@@ -44,7 +45,7 @@ std::vector<std::uint64_t> morton_keys(const Particles& p, std::array<double, 3>
     const double c = std::floor((v - l) * scale);
     return static_cast<std::uint32_t>(std::clamp(c, 0.0, kCells - 1.0));
   };
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t i = 0; i < n; ++i)
     keys[i] = morton_encode(cell(p.x[i], lo[0]), cell(p.y[i], lo[1]), cell(p.z[i], lo[2]));
   return keys;

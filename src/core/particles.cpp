@@ -1,3 +1,4 @@
+#include "multizoom/core/parallel.hpp"
 #include "multizoom/core/particles.hpp"
 
 #include <cmath>
@@ -29,7 +30,7 @@ template <class T>
 void apply(std::vector<T>& v, std::span<const std::size_t> perm, std::vector<T>& scratch) {
   scratch.resize(v.size());
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(v.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t i = 0; i < n; ++i) scratch[i] = v[perm[i]];
   v.swap(scratch);
 }
@@ -54,7 +55,7 @@ Diagnostics diagnostics(const Particles& p) {
   Diagnostics d;
   double ek = 0, ep = 0, px = 0, py = 0, pz = 0, pabs = 0;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static) reduction(+ : ek, ep, px, py, pz, pabs)
+#pragma omp parallel for schedule(static) reduction(+ : ek, ep, px, py, pz, pabs) if (n > kParallelThreshold)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const double m = p.mass[i];
     const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "multizoom/gravity/tree.hpp"
+
 namespace multizoom::gravity {
 
 namespace {
@@ -38,7 +40,46 @@ inline Sum sum_range(const Sources& s, std::size_t begin, std::size_t end, doubl
 
 }  // namespace
 
+DirectSummation::DirectSummation(const Params& p)
+    : G_(p.G), eps2_(p.softening * p.softening), box_(p.box) {
+  if (box_ > 0) ewald_ = std::make_shared<EwaldTable>(p.ewald_table);
+}
+
+void DirectSummation::compute_periodic(const Sources& s, const Targets& t) const {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(t.n);
+  const double L = box_, invL = 1.0 / box_;
+  const double self_pot = ewald_self_potential() * invL;  // exact value at r = 0
+#pragma omp parallel for schedule(dynamic, 16)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    double ax = 0, ay = 0, az = 0, pot = 0;
+    for (std::size_t j = 0; j < s.n; ++j) {
+      if (t.same_as_sources && j == static_cast<std::size_t>(i)) {
+        pot += s.m[j] * self_pot;
+        continue;
+      }
+      double d[3] = {t.x[i] - s.x[j], t.y[i] - s.y[j], t.z[i] - s.z[j]};  // target - source
+      for (double& v : d) v -= L * std::nearbyint(v * invL);
+      const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+      const double rinv = 1.0 / std::sqrt(r2 + eps2_);
+      const double mr3 = s.m[j] * rinv * rinv * rinv;
+      const EwaldValue c = ewald_->correction({d[0] * invL, d[1] * invL, d[2] * invL});
+      ax += -mr3 * d[0] + s.m[j] * c.f[0] * invL * invL;
+      ay += -mr3 * d[1] + s.m[j] * c.f[1] * invL * invL;
+      az += -mr3 * d[2] + s.m[j] * c.f[2] * invL * invL;
+      pot += -s.m[j] * rinv + s.m[j] * c.pot * invL;
+    }
+    t.ax[i] = G_ * ax;
+    t.ay[i] = G_ * ay;
+    t.az[i] = G_ * az;
+    t.pot[i] = G_ * pot;
+  }
+}
+
 void DirectSummation::compute(const Sources& s, const Targets& t) const {
+  if (box_ > 0) {
+    compute_periodic(s, t);
+    return;
+  }
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(t.n);
   const double eps2 = eps2_;
   const double G = G_;
@@ -61,6 +102,9 @@ void DirectSummation::compute(const Sources& s, const Targets& t) const {
   }
 }
 
-std::unique_ptr<Solver> make_solver(const Params& p) { return std::make_unique<DirectSummation>(p); }
+std::unique_ptr<Solver> make_solver(const Params& p) {
+  if (p.method == "direct") return std::make_unique<DirectSummation>(p);
+  return std::make_unique<TreeSolver>(p);
+}
 
 }  // namespace multizoom::gravity

@@ -1,21 +1,51 @@
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "multizoom/core/error.hpp"
 #include "multizoom/gravity/gravity.hpp"
 
 namespace multizoom::gravity {
 
+namespace {
+config::Key key(std::string name, config::Kind kind, std::optional<std::string> dflt,
+                std::string help, double min = -INFINITY, double max = INFINITY, bool excl = false) {
+  config::Key k;
+  k.name = std::move(name);
+  k.kind = kind;
+  k.dflt = std::move(dflt);
+  k.optional = !k.dflt.has_value();
+  k.min = min;
+  k.max = max;
+  k.min_exclusive = excl;
+  k.help = std::move(help);
+  return k;
+}
+}  // namespace
+
 config::Section schema() {
   using config::Kind;
   config::Section s{"gravity", {}};
-  s.keys.push_back({"enabled", Kind::Bool, "true", false, -INFINITY, INFINITY, false,
-                    "self-gravity on or off"});
-  s.keys.push_back({"softening", Kind::Double, std::nullopt, true, 0.0, INFINITY, false,
-                    "Plummer softening length eps (internal units); required when enabled"});
-  s.keys.push_back({"opening_angle", Kind::Double, "0.8", false, 0.0, 2.0, true,
-                    "Barnes-Hut opening angle theta (tree solver)"});
-  s.keys.push_back({"quadrupole", Kind::Bool, "true", false, -INFINITY, INFINITY, false,
-                    "quadrupole moments in the tree expansion (tree solver)"});
+  s.keys.push_back(key("enabled", Kind::Bool, "true", "self-gravity on or off"));
+  s.keys.push_back(key("softening", Kind::Double, std::nullopt,
+                       "Plummer softening length eps (internal units); required when enabled", 0.0));
+  s.keys.push_back(key("method", Kind::String, "tree", "tree (Barnes-Hut) or direct (summation)"));
+  s.keys.push_back(key("opening", Kind::String, "geometric",
+                       "tree opening criterion: geometric (Barnes-Hut theta) or relative (GADGET)"));
+  s.keys.push_back(key("opening_angle", Kind::Double, "0.8",
+                       "Barnes-Hut opening angle theta (geometric criterion)", 0.0, 2.0, true));
+  s.keys.push_back(key("tolerance", Kind::Double, "0.005",
+                       "relative criterion: accepted when G M s^2 / d^4 <= tolerance |a_old|", 0.0,
+                       1.0, true));
+  s.keys.push_back(key("quadrupole", Kind::Bool, "true",
+                       "quadrupole moments in the tree expansion (else monopole only)"));
+  s.keys.push_back(key("leaf_size", Kind::Int, "8", "most particles in a tree leaf", 1, 256));
+  s.keys.push_back(key("group_size", Kind::Int, "32", "most targets sharing one tree walk", 1, 4096));
+  s.keys.push_back(key("ewald_table", Kind::Int, "64",
+                       "Ewald correction table intervals per axis on [0, L/2]", 8, 256));
+  s.keys.push_back(key("ewald_cut", Kind::Double, "0.125",
+                       "periodic tree: Ewald correction summed over nodes of side <= ewald_cut L",
+                       0.0, 0.5, true));
   return s;
 }
 
@@ -23,8 +53,23 @@ Params parse(const YAML::Node& sec, double G, const std::string& origin) {
   Params p;
   p.enabled = sec["enabled"].as<bool>();
   p.G = G;
+  p.method = sec["method"].as<std::string>();
+  if (p.method != "tree" && p.method != "direct")
+    throw InputError(fmt::format("{}: gravity.method: '{}' is not one of tree, direct", origin,
+                                 p.method));
+  const std::string op = sec["opening"].as<std::string>();
+  if (op == "geometric") p.opening = Opening::Geometric;
+  else if (op == "relative") p.opening = Opening::Relative;
+  else
+    throw InputError(fmt::format("{}: gravity.opening: '{}' is not one of geometric, relative",
+                                 origin, op));
   p.opening_angle = sec["opening_angle"].as<double>();
+  p.tolerance = sec["tolerance"].as<double>();
   p.quadrupole = sec["quadrupole"].as<bool>();
+  p.leaf_size = sec["leaf_size"].as<int>();
+  p.group_size = sec["group_size"].as<int>();
+  p.ewald_table = sec["ewald_table"].as<int>();
+  p.ewald_cut = sec["ewald_cut"].as<double>();
   if (sec["softening"]) {
     p.softening = sec["softening"].as<double>();
   } else if (p.enabled) {
@@ -34,10 +79,10 @@ Params parse(const YAML::Node& sec, double G, const std::string& origin) {
   return p;
 }
 
-void compute_self_gravity(const Solver& solver, Particles& p) {
+void compute_self_gravity(const Solver& solver, Particles& p, bool previous_valid) {
   Sources s{p.x.data(), p.y.data(), p.z.data(), p.mass.data(), p.size()};
   Targets t{p.x.data(), p.y.data(), p.z.data(), p.ax.data(), p.ay.data(), p.az.data(),
-            p.pot.data(), p.size(), true};
+            p.pot.data(), p.size(), true, previous_valid};
   solver.compute(s, t);
 }
 

@@ -1,3 +1,4 @@
+#include "multizoom/core/parallel.hpp"
 #include "multizoom/leapfrog/run.hpp"
 
 #include <fmt/format.h>
@@ -28,6 +29,9 @@ Particles load_initial_conditions(const RunConfig& c, std::array<double, 3>& box
                                      "box.size or write /Header/BoxSize in {})", c.origin,
                                      c.ics_file.string()));
     io::check_inside_box(snap.particles, box, c.ics_file.string());
+    if (c.gravity.enabled && !(box[0] == box[1] && box[1] == box[2]))
+      throw InputError(fmt::format("{}: /Header/BoxSize: periodic gravity needs a cube, got [{}, {}, "
+                                   "{}]", c.ics_file.string(), box[0], box[1], box[2]));
   }
   if (snap.particles.size() == 0)
     throw InputError(fmt::format("{}: the file holds no particles", c.ics_file.string()));
@@ -42,19 +46,21 @@ struct Context {
   std::array<double, 3> box{};
   std::unique_ptr<gravity::Solver> solver;
   PhaseTimers timers;
+  bool have_forces = false;  // accelerations from a previous computation are in the particles
 };
 
 void compute_forces(Context& ctx, Particles& p) {
   ScopedPhase t(ctx.timers, "gravity");
   if (ctx.c.gravity.enabled)
-    gravity::compute_self_gravity(*ctx.solver, p);
+    gravity::compute_self_gravity(*ctx.solver, p, ctx.have_forces);
   else
     gravity::clear_gravity(p);
+  ctx.have_forces = true;
 }
 
 void kick(Particles& p, double h) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for simd schedule(static)
+#pragma omp parallel for simd schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     p.vx[i] += h * p.ax[i];
     p.vy[i] += h * p.ay[i];
@@ -64,7 +70,7 @@ void kick(Particles& p, double h) {
 
 void drift(Particles& p, double h, const std::array<double, 3>& box, bool periodic) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for simd schedule(static)
+#pragma omp parallel for simd schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     p.x[i] += h * p.vx[i];
     p.y[i] += h * p.vy[i];
@@ -75,7 +81,7 @@ void drift(Particles& p, double h, const std::array<double, 3>& box, bool period
     v -= l * std::floor(v / l);
     return v >= l ? v - l : v;  // floor rounding can leave v == l
   };
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     p.x[i] = wrap(p.x[i], box[0]);
     p.y[i] = wrap(p.y[i], box[1]);
@@ -124,7 +130,7 @@ void prune_checkpoints(const std::filesystem::path& dir, std::int64_t keep) {
 
 long long run(const RunConfig& c, const std::optional<std::filesystem::path>& restart) {
   const double wall0 = wall_seconds();
-  Context ctx{c, {}, gravity::make_solver(c.gravity), {}};
+  Context ctx{c, {}, nullptr, {}};
   const int threads = omp_get_max_threads();
 
   Particles p;
@@ -138,6 +144,7 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
       // The box and validation come from the ICs' header unless box.size is set.
       ctx.box = c.box ? *c.box : std::array<double, 3>{0, 0, 0};
       if (!c.box && c.periodic) load_initial_conditions(c, ctx.box);
+      ctx.have_forces = true;  // the checkpoint carries the accelerations of its last step
       if (state.threads != threads)
         std::fprintf(stderr,
                      "warning: checkpoint written with %lld threads, restarting with %d: results "
@@ -147,6 +154,13 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
       p = load_initial_conditions(c, ctx.box);
       state.time = c.t_begin;
     }
+  }
+
+  gravity::Params gp = c.gravity;
+  if (c.periodic) gp.box = ctx.box[0];
+  {
+    ScopedPhase t(ctx.timers, "gravity setup");
+    ctx.solver = gravity::make_solver(gp);
   }
 
   // Everything validated: now create outputs.
@@ -191,7 +205,10 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
     while (grid.output_due(i, state.time)) {
       ScopedPhase t(ctx.timers, "snapshots");
       const auto name = c.out_dir / fmt::format("snapshot_{:04d}.hdf5", i);
-      io::write_snapshot(name, p, write_info(ctx, state.time));
+      // The header carries the requested output time: the state is at the grid time within
+      // TimeGrid::tol() of it (a target near a grid point snaps to begin + k dt, e.g. 3 * 0.1 is
+      // 0.30000000000000004), and users select snapshots by the time they asked for.
+      io::write_snapshot(name, p, write_info(ctx, grid.outputs[i]));
       ++i;
     }
     state.next_output = i;

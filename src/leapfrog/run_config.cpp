@@ -159,11 +159,12 @@ RunConfig parse_run_config(const YAML::Node& root, const std::string& origin,
   c.checkpoint_keep = used["checkpoint"]["keep"].as<std::int64_t>();
   c.threads = used["threads"].as<std::int64_t>();
 
-  if (c.periodic && c.gravity.enabled)
-    throw InputError(fmt::format(
-        "{}: box.periodic: periodic self-gravity needs the Ewald summation, which arrives with the "
-        "tree gravity solver; run isolated (box.periodic: false) or with gravity.enabled: false",
-        origin));
+  if (c.periodic && c.gravity.enabled) {
+    if (c.box && !((*c.box)[0] == (*c.box)[1] && (*c.box)[1] == (*c.box)[2]))
+      throw InputError(fmt::format("{}: box.size: periodic gravity needs a cube, got [{}, {}, {}]",
+                                   origin, (*c.box)[0], (*c.box)[1], (*c.box)[2]));
+    if (c.box) c.gravity.box = (*c.box)[0];  // else set from the IC header when the run starts
+  }
   c.used = used;
   return c;
 }

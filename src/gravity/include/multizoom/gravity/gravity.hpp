@@ -14,13 +14,27 @@
 
 namespace multizoom::gravity {
 
+/// How the tree decides to open a node.
+enum class Opening {
+  Geometric,  ///< Barnes-Hut: accept when d > s / theta + delta (delta: centre-of-mass offset)
+  Relative,   ///< GADGET: accept when G M s^2 / d^4 <= tolerance |a_old| (and d clears the cell)
+};
+
 /// Validated parameters of the `gravity` section.
 struct Params {
   bool enabled = true;         ///< gravity on or off
   double G = 1.0;              ///< Newton's constant in internal units (from the `units` section)
   double softening = 0.0;      ///< Plummer softening length eps (phi = -G m / sqrt(r^2 + eps^2))
-  double opening_angle = 0.8;  ///< tree opening angle theta (used by the tree solver)
-  bool quadrupole = true;      ///< tree multipole order (used by the tree solver)
+  std::string method = "tree"; ///< "tree" or "direct"
+  double opening_angle = 0.8;  ///< tree opening angle theta (geometric criterion)
+  Opening opening = Opening::Geometric;  ///< opening criterion
+  double tolerance = 0.005;    ///< relative criterion tolerance alpha
+  bool quadrupole = true;      ///< quadrupole moments in the tree expansion (else monopole only)
+  int leaf_size = 8;           ///< most particles in a tree leaf
+  int group_size = 32;         ///< most targets sharing one tree walk
+  double box = 0.0;            ///< periodic cube side (0: isolated); set from the `box` section
+  int ewald_table = 64;        ///< Ewald correction table intervals per axis on [0, L/2]
+  double ewald_cut = 0.125;    ///< correction summed over nodes of side <= ewald_cut * L
 };
 
 /// The `gravity` section of the configuration schema.
@@ -52,9 +66,12 @@ struct Targets {
   std::size_t n = 0;      ///< count
   /// When true, target i is source i and skips its own contribution (self-gravity).
   bool same_as_sources = false;
+  /// When true, ax/ay/az hold the previous accelerations on entry (the relative opening criterion
+  /// uses their magnitude; otherwise it starts with a geometric pass).
+  bool previous_valid = false;
 };
 
-/// A gravity solver. Implementations: DirectSummation (reference); the tree comes next.
+/// A gravity solver. Implementations: DirectSummation (the reference) and TreeSolver.
 class Solver {
  public:
   virtual ~Solver() = default;
@@ -64,8 +81,9 @@ class Solver {
   virtual std::string name() const = 0;
 };
 
-/// Self-gravity of a particle set: fills p.ax, p.ay, p.az, p.pot with `solver`.
-void compute_self_gravity(const Solver& solver, Particles& p);
+/// Self-gravity of a particle set: fills p.ax, p.ay, p.az, p.pot with `solver`. When
+/// `previous_valid`, the accelerations on entry are those of the previous step.
+void compute_self_gravity(const Solver& solver, Particles& p, bool previous_valid = false);
 
 /// Sets accelerations and potentials to zero (gravity disabled).
 void clear_gravity(Particles& p);
