@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
+#include "multizoom/config/schema.hpp"
 #include "multizoom/core/error.hpp"
 #include "multizoom/core/version.hpp"
 
@@ -32,6 +33,23 @@ int main(int argc, char** argv) {
   reg(app::add_accel);
   reg(app::add_ic);
   reg(app::add_info);
+  // CLI11 reports an unknown subcommand only as "A subcommand is required": name it instead.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    bool known = false;
+    for (const CLI::App* s : app.get_subcommands({})) {
+      names.push_back(s->get_name());
+      known = known || s->check_name(argv[1]);
+    }
+    if (!known) {
+      const std::string near = config::closest(argv[1], names);
+      const std::string hint = near.empty() ? fmt::format("valid: {}", fmt::join(names, ", "))
+                                            : fmt::format("did you mean '{}'?", near);
+      std::fprintf(stderr, "error: unknown subcommand '%s' (%s)\nRun with --help for more "
+                   "information.\n", argv[1], hint.c_str());
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -1,0 +1,39 @@
+# Integration tests: Python scripts (Debian's numpy/h5py/yt via MULTIZOOM_PYTHON) that drive the
+# multizoom executable end to end. Each script gets the executable, the test data folder and its own
+# scratch folder (emptied first), then its own ARGS. Label `integration`; add `long` to any that takes
+# over ~60 s. Every script's docstring states what it checks and why its tolerances are what they are.
+
+# OMP_WAIT_POLICY=passive: results do not depend on it, but with the default (spinning) policy a
+# 2-thread run on cores that other jobs also use (ctest -j, a shared machine) runs 10x slower or worse.
+set(MULTIZOOM_INTEGRATION_ENV
+    "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_CURRENT_SOURCE_DIR};OMP_WAIT_POLICY=passive")
+
+# multizoom_integration_test(NAME [SCRIPT name] [ARGS ...] [LABELS ...] [TIMEOUT s]):
+# runs test_<SCRIPT or NAME>.py as the ctest test integration.<NAME>.
+function(multizoom_integration_test name)
+  cmake_parse_arguments(T "" "SCRIPT;TIMEOUT" "ARGS;LABELS" ${ARGN})
+  if(NOT T_SCRIPT)
+    set(T_SCRIPT ${name})
+  endif()
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  add_test(NAME integration.${name}
+           COMMAND ${MULTIZOOM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_${T_SCRIPT}.py
+                   $<TARGET_FILE:multizoom> ${CMAKE_SOURCE_DIR}/tests/data
+                   ${CMAKE_CURRENT_BINARY_DIR}/scratch/${name} ${T_ARGS})
+  set_tests_properties(integration.${name} PROPERTIES
+                       LABELS "integration;${T_LABELS}"
+                       TIMEOUT ${T_TIMEOUT}
+                       ENVIRONMENT "${MULTIZOOM_INTEGRATION_ENV}")
+endfunction()
+
+# Acceptance test: 5000 steps of N = 1024 by direct summation (~15-25 s on two cores), in the default
+# (non-long) set, and the same problem with the tree solver (~15 s).
+multizoom_integration_test(plummer_energy ARGS direct TIMEOUT 1500)
+multizoom_integration_test(plummer_energy_tree SCRIPT plummer_energy ARGS tree TIMEOUT 1500)
+multizoom_integration_test(restart)
+multizoom_integration_test(bad_input)
+multizoom_integration_test(gadget4_read TIMEOUT 900)
+multizoom_integration_test(yt_open)
+multizoom_integration_test(cli)

@@ -1,0 +1,412 @@
+#!/usr/bin/env python3
+"""Bad input is refused cleanly (contract: exit status 2; stderr names the file, the key or dataset,
+and what is wrong; never a crash signal or core dump; never a corrupt or partial snapshot).
+
+Every case runs in its own folder whose configuration writes into ./out, and must give:
+- exit status exactly 2 (not 1, not a signal: a negative return code);
+- stderr containing each of the case's expected substrings (the key, file or dataset name, and for a
+  misspelt key the suggested correct one);
+- no traceback / abort / sanitizer / raw HDF5 error-stack text on stderr;
+- no snapshot_*.hdf5 (nor *.tmp) under the output folder.
+A control case (a valid run) must exit 0 and write its snapshot, timeline and used_parameters.yaml,
+so that the checks above are not passed by a program that refuses everything.
+"""
+
+import glob
+import os
+import shutil
+
+import h5py
+import numpy as np
+
+import common as c
+
+N = 64
+
+
+def write_gadget_ics(path, pos, vel, ids, mass, box=0.0, omit=(), mass_table=None, n_header=None):
+    """A GADGET-layout IC file: /Header attributes and /PartType1 datasets (minus those in omit)."""
+    n = len(ids) if n_header is None else n_header
+    with h5py.File(path, "w") as f:
+        h = f.create_group("Header")
+        counts = np.array([0, n, 0, 0, 0, 0], dtype=np.uint64)
+        h.attrs["NumPart_ThisFile"] = counts
+        h.attrs["NumPart_Total"] = counts
+        h.attrs["NumPart_Total_HighWord"] = np.zeros(6, dtype=np.uint64)
+        h.attrs["MassTable"] = np.zeros(6) if mass_table is None else np.asarray(mass_table, float)
+        h.attrs["BoxSize"] = float(box)
+        h.attrs["Time"] = 0.0
+        h.attrs["Redshift"] = 0.0
+        h.attrs["NumFilesPerSnapshot"] = np.int32(1)
+        g = f.create_group("PartType1")
+        for name, data in (("Coordinates", pos), ("Velocities", vel), ("ParticleIDs", ids),
+                           ("Masses", mass)):
+            if name not in omit:
+                g.create_dataset(name, data=data)
+    return path
+
+
+def good_particles(rng, box=1.0):
+    pos = rng.uniform(0.05 * box, 0.95 * box, (N, 3))
+    vel = rng.normal(0, 0.1, (N, 3))
+    ids = np.arange(1, N + 1, dtype=np.uint64)
+    mass = np.full(N, 1.0 / N)
+    return pos, vel, ids, mass
+
+
+def run_config(ics="ics.hdf5", **over):
+    cfg = {
+        "ics": {"file": ics},
+        "units": {"G": 1.0},
+        "time": {"begin": 0.0, "end": 0.01, "dt": 0.005},
+        "output": {"dir": "out", "times": [0.0, 0.01]},
+        "gravity": {"softening": 0.05},
+        "threads": 1,
+    }
+    for k, v in over.items():
+        if v is None:
+            cfg.pop(k, None)
+        else:
+            cfg[k] = v
+    return cfg
+
+
+def body():
+    exe, _, scratch = c.args()
+    rng = np.random.default_rng(3)
+    good_ics = write_gadget_ics(f"{scratch}/good_ics.hdf5", *good_particles(rng))
+
+    cases = []  # (name, setup(dir) -> argv after exe, [expected substrings])
+
+    def case(name, expected):
+        def deco(setup):
+            cases.append((name, setup, expected))
+            return setup
+        return deco
+
+    def std_dir(d, cfg=None, ics_src=good_ics):
+        if ics_src:
+            shutil.copy(ics_src, f"{d}/ics.hdf5")
+        c.write_config(f"{d}/run.yaml", cfg or run_config())
+        return f"{d}/run.yaml"
+
+    def raw_config(d, text):
+        shutil.copy(good_ics, f"{d}/ics.hdf5")
+        with open(f"{d}/run.yaml", "w") as f:
+            f.write(text)
+        return f"{d}/run.yaml"
+
+    VALID = ("ics: {file: ics.hdf5}\nunits: {G: 1.0}\noutput: {dir: out, times: [0.0, 0.01]}\n"
+             "threads: 1\n")
+
+    # --- configuration files ---
+    @case("missing config file", ["does_not_exist.yaml", "not found"])
+    def _(d):
+        return ["run", f"{d}/does_not_exist.yaml"]
+
+    @case("config is a directory", ["run.yaml", "directory"])
+    def _(d):
+        os.makedirs(f"{d}/run.yaml")
+        return ["run", f"{d}/run.yaml"]
+
+    @case("unparsable YAML", ["run.yaml", "YAML", "line"])
+    def _(d):
+        return ["run", raw_config(d, VALID + "time: {begin: 0, end: [0.01, dt: 0.005\n"
+                                              "gravity: {softening: 0.05}\n")]
+
+    @case("YAML that is not a mapping", ["run.yaml", "mapping"])
+    def _(d):
+        return ["run", raw_config(d, "- just\n- a list\n")]
+
+    @case("misspelt key", ["run.yaml", "gravity.softning", "'softening'"])
+    def _(d):
+        cfg = run_config(gravity={"softning": 0.05})
+        return ["run", std_dir(d, cfg)]
+
+    @case("misspelt section", ["run.yaml", "gravty", "'gravity'"])
+    def _(d):
+        cfg = run_config(gravity=None)
+        cfg["gravty"] = {"softening": 0.05}
+        return ["run", std_dir(d, cfg)]
+
+    @case("unknown section", ["run.yaml", "frobnicator"])
+    def _(d):
+        cfg = run_config()
+        cfg["frobnicator"] = {"level": 3}
+        return ["run", std_dir(d, cfg)]
+
+    @case("wrong type", ["run.yaml", "time.dt", "abc"])
+    def _(d):
+        return ["run", std_dir(d, run_config(time={"begin": 0.0, "end": 0.01, "dt": "abc"}))]
+
+    @case("wrong type (bool)", ["run.yaml", "gravity.enabled", "maybe"])
+    def _(d):
+        return ["run", std_dir(d, run_config(gravity={"softening": 0.05, "enabled": "maybe"}))]
+
+    @case("section is not a mapping", ["run.yaml", "time"])
+    def _(d):
+        return ["run", std_dir(d, run_config(time=5))]
+
+    @case("out of range (negative dt)", ["run.yaml", "time.dt", "-1"])
+    def _(d):
+        return ["run", std_dir(d, run_config(time={"begin": 0.0, "end": 0.01, "dt": -1}))]
+
+    @case("out of range (zero dt)", ["run.yaml", "time.dt"])
+    def _(d):
+        return ["run", std_dir(d, run_config(time={"begin": 0.0, "end": 0.01, "dt": 0}))]
+
+    @case("out of range (opening angle)", ["run.yaml", "gravity.opening_angle"])
+    def _(d):
+        return ["run", std_dir(d, run_config(gravity={"softening": 0.05, "opening_angle": 5}))]
+
+    @case("out of range (negative softening)", ["run.yaml", "gravity.softening"])
+    def _(d):
+        return ["run", std_dir(d, run_config(gravity={"softening": -0.1}))]
+
+    @case("end before begin", ["run.yaml", "time.end"])
+    def _(d):
+        return ["run", std_dir(d, run_config(time={"begin": 1.0, "end": 0.5, "dt": 0.01}))]
+
+    @case("output time before begin", ["run.yaml", "output.times"])
+    def _(d):
+        return ["run", std_dir(d, run_config(output={"dir": "out", "times": [-1.0, 0.01]}))]
+
+    @case("missing required key time.end", ["run.yaml", "time.end", "missing"])
+    def _(d):
+        return ["run", std_dir(d, run_config(time={"begin": 0.0, "dt": 0.005}))]
+
+    @case("missing required key ics.file", ["run.yaml", "ics.file", "missing"])
+    def _(d):
+        return ["run", std_dir(d, run_config(ics=None))]
+
+    @case("missing softening with gravity on", ["run.yaml", "gravity.softening"])
+    def _(d):
+        return ["run", std_dir(d, run_config(gravity={"enabled": True}))]
+
+    @case("incomplete unit system", ["run.yaml", "units", "mass_in_g"])
+    def _(d):
+        return ["run", std_dir(d, run_config(units={"length_in_cm": 3.0857e21}))]
+
+    # --- IC files ---
+    @case("missing IC file", ["no_such_ics.hdf5"])
+    def _(d):
+        return ["run", std_dir(d, run_config(ics="no_such_ics.hdf5"), ics_src=None)]
+
+    @case("truncated IC file", ["ics.hdf5"])
+    def _(d):
+        with open(good_ics, "rb") as f:
+            data = f.read()
+        with open(f"{d}/ics.hdf5", "wb") as f:
+            f.write(data[: len(data) // 2])
+        return ["run", std_dir(d, ics_src=None)]
+
+    @case("non-HDF5 IC file (text)", ["ics.hdf5", "HDF5"])
+    def _(d):
+        with open(f"{d}/ics.hdf5", "w") as f:
+            f.write("these are not initial conditions\n" * 100)
+        return ["run", std_dir(d, ics_src=None)]
+
+    @case("empty IC file", ["ics.hdf5"])
+    def _(d):
+        open(f"{d}/ics.hdf5", "w").close()
+        return ["run", std_dir(d, ics_src=None)]
+
+    @case("NaN coordinates", ["ics.hdf5", "Coordinates"])
+    def _(d):
+        pos, vel, ids, mass = good_particles(rng)
+        pos[17, 1] = np.nan
+        write_gadget_ics(f"{d}/ics.hdf5", pos, vel, ids, mass)
+        return ["run", std_dir(d, ics_src=None)]
+
+    @case("infinite velocities", ["ics.hdf5", "Velocities"])
+    def _(d):
+        pos, vel, ids, mass = good_particles(rng)
+        vel[3, 0] = np.inf
+        write_gadget_ics(f"{d}/ics.hdf5", pos, vel, ids, mass)
+        return ["run", std_dir(d, ics_src=None)]
+
+    @case("negative masses", ["ics.hdf5", "Masses"])
+    def _(d):
+        pos, vel, ids, mass = good_particles(rng)
+        mass[5] = -mass[5]
+        write_gadget_ics(f"{d}/ics.hdf5", pos, vel, ids, mass)
+        return ["run", std_dir(d, ics_src=None)]
+
+    @case("duplicate IDs", ["ics.hdf5", "ParticleIDs", "unique"])
+    def _(d):
+        pos, vel, ids, mass = good_particles(rng)
+        ids[10] = ids[20]
+        write_gadget_ics(f"{d}/ics.hdf5", pos, vel, ids, mass)
+        return ["run", std_dir(d, ics_src=None)]
+
+    @case("missing dataset (Velocities)", ["ics.hdf5", "Velocities"])
+    def _(d):
+        write_gadget_ics(f"{d}/ics.hdf5", *good_particles(rng), omit=("Velocities",))
+        return ["run", std_dir(d, ics_src=None)]
+
+    @case("missing Masses and MassTable 0", ["ics.hdf5", "Masses", "MassTable"])
+    def _(d):
+        write_gadget_ics(f"{d}/ics.hdf5", *good_particles(rng), omit=("Masses",))
+        return ["run", std_dir(d, ics_src=None)]
+
+    @case("missing /Header", ["ics.hdf5", "Header"])
+    def _(d):
+        pos, vel, ids, mass = good_particles(rng)
+        with h5py.File(f"{d}/ics.hdf5", "w") as f:
+            g = f.create_group("PartType1")
+            g["Coordinates"], g["Velocities"], g["ParticleIDs"], g["Masses"] = pos, vel, ids, mass
+        return ["run", std_dir(d, ics_src=None)]
+
+    @case("header count larger than the datasets", ["ics.hdf5", "Coordinates"])
+    def _(d):
+        write_gadget_ics(f"{d}/ics.hdf5", *good_particles(rng), n_header=N + 5)
+        return ["run", std_dir(d, ics_src=None)]
+
+    @case("wrong dataset shape (N x 2)", ["ics.hdf5", "Coordinates"])
+    def _(d):
+        pos, vel, ids, mass = good_particles(rng)
+        write_gadget_ics(f"{d}/ics.hdf5", pos[:, :2].copy(), vel, ids, mass)
+        return ["run", std_dir(d, ics_src=None)]
+
+    @case("positions outside the periodic box", ["ics.hdf5", "Coordinates", "box"])
+    def _(d):
+        pos, vel, ids, mass = good_particles(rng)
+        pos[7, 2] = 1.5
+        write_gadget_ics(f"{d}/ics.hdf5", pos, vel, ids, mass, box=1.0)
+        cfg = run_config(box={"periodic": True}, gravity={"enabled": False})
+        return ["run", std_dir(d, cfg, ics_src=None)]
+
+    @case("negative positions in the periodic box", ["ics.hdf5", "Coordinates"])
+    def _(d):
+        pos, vel, ids, mass = good_particles(rng)
+        pos[9, 0] = -0.01
+        write_gadget_ics(f"{d}/ics.hdf5", pos, vel, ids, mass, box=1.0)
+        cfg = run_config(box={"periodic": True}, gravity={"enabled": False})
+        return ["run", std_dir(d, cfg, ics_src=None)]
+
+    @case("periodic box of unknown size", ["box"])
+    def _(d):
+        cfg = run_config(box={"periodic": True}, gravity={"enabled": False})
+        return ["run", std_dir(d, cfg)]  # good_ics has BoxSize 0
+
+    # --- command line ---
+    @case("--set without '='", ["time.dt"])
+    def _(d):
+        return ["run", std_dir(d), "--set", "time.dt"]
+
+    @case("--set unknown key", ["gravity.softning", "'softening'"])
+    def _(d):
+        return ["run", std_dir(d), "--set", "gravity.softning=0.1"]
+
+    @case("--set unknown section", ["grvity"])
+    def _(d):
+        return ["run", std_dir(d), "--set", "grvity.softening=0.1"]
+
+    @case("--set bad value type", ["time.dt", "abc"])
+    def _(d):
+        return ["run", std_dir(d), "--set", "time.dt=abc"]
+
+    @case("--set out of range", ["time.dt"])
+    def _(d):
+        return ["run", std_dir(d), "--set", "time.dt=-0.5"]
+
+    @case("unknown subcommand", ["frobnicate"])
+    def _(d):
+        return ["frobnicate", std_dir(d)]
+
+    @case("no subcommand", ["subcommand"])
+    def _(d):
+        return []
+
+    @case("unknown option", ["--frobnicate"])
+    def _(d):
+        return ["run", std_dir(d), "--frobnicate"]
+
+    @case("bad --threads value", ["--threads"])
+    def _(d):
+        return ["run", std_dir(d), "--threads", "zero"]
+
+    @case("run without config or --restart", ["--restart"])
+    def _(d):
+        return ["run"]
+
+    @case("--restart path that does not exist", ["--restart", "nowhere"])
+    def _(d):
+        return ["run", std_dir(d), "--restart", f"{d}/nowhere"]
+
+    @case("--restart folder without checkpoints", ["--restart", "checkpoint"])
+    def _(d):
+        os.makedirs(f"{d}/empty")
+        return ["run", std_dir(d), "--restart", f"{d}/empty"]
+
+    @case("--restart a file that is not a checkpoint", ["good_ics.hdf5", "checkpoint"])
+    def _(d):
+        return ["run", std_dir(d), "--restart", good_ics]
+
+    @case("accel with a missing snapshot", ["missing_snap.hdf5"])
+    def _(d):
+        return ["accel", std_dir(d), "--snapshot", f"{d}/missing_snap.hdf5", "--output",
+                f"{d}/out/acc.hdf5", "--direct"]
+
+    @case("accel without --output", ["--output"])
+    def _(d):
+        return ["accel", std_dir(d), "--snapshot", good_ics, "--direct"]
+
+    @case("info on a missing file", ["nothing.hdf5"])
+    def _(d):
+        return ["info", f"{d}/nothing.hdf5"]
+
+    @case("info on a text file", ["notes.txt", "HDF5"])
+    def _(d):
+        with open(f"{d}/notes.txt", "w") as f:
+            f.write("hello\n")
+        return ["info", f"{d}/notes.txt"]
+
+    @case("ic with an unknown kind", ["spaghetti"])
+    def _(d):
+        return ["ic", "spaghetti", std_dir(d)]
+
+    failures = []
+    for i, (name, setup, expected) in enumerate(cases):
+        d = f"{scratch}/case{i:02d}"
+        os.makedirs(d)
+        argv = setup(d)
+        r = c.run([exe] + argv, cwd=d, timeout=120, quiet=True)
+        problems = []
+        if r.rc != 2:
+            problems.append(f"exit status {r.rc}, expected 2")
+        missing = [s for s in expected if s not in r.err]
+        if missing:
+            problems.append(f"stderr lacks {missing}")
+        if c.crash_markers(r.err + r.out):
+            problems.append(f"crash markers {c.crash_markers(r.err + r.out)}")
+        left = glob.glob(f"{d}/out/**/snapshot_*", recursive=True) + \
+            glob.glob(f"{d}/out/**/*.tmp", recursive=True) + glob.glob(f"{d}/out/acc.hdf5")
+        if left:
+            problems.append(f"files left: {left}")
+        first = r.err.strip().splitlines()[0] if r.err.strip() else "(empty stderr)"
+        print(f"[{'ok' if not problems else 'FAIL'}] {name}: rc {r.rc}: {first}")
+        if problems:
+            failures.append(f"{name}: {'; '.join(problems)}\n{r.describe()}")
+
+    # Control: the same setup, valid, succeeds and writes its outputs.
+    d = f"{scratch}/valid"
+    os.makedirs(d)
+    r = c.run([exe, "run", std_dir(d)], cwd=d, timeout=120)
+    if r.rc != 0:
+        failures.append(f"valid run: exit status {r.rc}\n{r.describe()}")
+    else:
+        for f in ("snapshot_0000.hdf5", "snapshot_0001.hdf5", "timeline.csv", "used_parameters.yaml"):
+            if not os.path.isfile(f"{d}/out/{f}"):
+                failures.append(f"valid run did not write out/{f}")
+        if c.crash_markers(r.err):
+            failures.append(f"valid run: crash markers in stderr:\n{r.err}")
+    print(f"[{'ok' if r.rc == 0 else 'FAIL'}] valid run: rc {r.rc}")
+
+    c.check(not failures, f"{len(failures)} of {len(cases) + 1} cases failed:\n\n" +
+            "\n\n".join(failures))
+    print(f"all {len(cases)} bad-input cases refused with exit status 2; valid control run ok")
+
+
+if __name__ == "__main__":
+    c.main(body)
