@@ -83,7 +83,8 @@ Particles make_plummer(const PlummerParams& prm) {
 }
 
 double plummer_energy(double G, double M, double a) {
-  return -3.0 * std::numbers::pi * G * M * M / (32.0 * a);
+  // Total energy E = W / 2 (virial equilibrium) with W = -3 pi G M^2 / (32 a).
+  return -3.0 * std::numbers::pi * G * M * M / (64.0 * a);
 }
 
 }  // namespace multizoom::ics

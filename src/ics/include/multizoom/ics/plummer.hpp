@@ -25,7 +25,8 @@ config::Section plummer_schema();
 /// Samples the sphere as dark-matter particles (type 1) with IDs 1..n.
 Particles make_plummer(const PlummerParams& p);
 
-/// Analytic total energy of an untruncated Plummer sphere: -3 pi G M^2 / (32 a).
+/// Analytic total energy of an untruncated Plummer sphere: E = W / 2 = -3 pi G M^2 / (64 a)
+/// (W = -3 pi G M^2 / (32 a)); -1/4 in Henon units (G = M = 1, a = 3 pi / 16).
 double plummer_energy(double G, double M, double a);
 
 }  // namespace multizoom::ics
