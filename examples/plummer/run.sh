@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Plummer sphere in equilibrium: makes the ICs, runs 5000 leapfrog steps with direct-summation
+# gravity, and plots energy/momentum conservation and the Lagrangian radii against the analytic
+# profile.
+#
+# Usage: examples/plummer/run.sh OUTDIR [--set section.key=value]...
+#   MULTIZOOM  executable to run (default: build/multizoom of this repository, built if missing)
+#   THREADS    OpenMP threads (default: the OpenMP default, i.e. all cores)
+#   MAX_ENERGY_ERROR  fail when max |E - E0| / |E0| exceeds it (default 1e-4)
+# Writes OUTDIR/{ics.hdf5, snapshot_000N.hdf5, timeline.csv, used_parameters.yaml, checkpoints/,
+# energy.png, lagrangian.png}. Extra arguments are passed to `multizoom run`.
+set -euo pipefail
+
+if [[ $# -lt 1 || "$1" == -h || "$1" == --help ]]; then
+  sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'
+  [[ $# -lt 1 ]] && exit 2 || exit 0
+fi
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+repo=$(cd "$here/../.." && pwd)
+mkdir -p "$1"
+out=$(cd "$1" && pwd)
+shift
+py=/usr/bin/python3  # Debian's Python, which has numpy, h5py and matplotlib
+
+if [[ -n "${MULTIZOOM:-}" ]]; then
+  exe=$MULTIZOOM
+else
+  exe=$repo/build/multizoom
+  if [[ ! -x "$exe" ]]; then
+    echo "run.sh: $exe not found, building it" >&2
+    cmake -S "$repo" -B "$repo/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+    cmake --build "$repo/build" -j"${MULTIZOOM_JOBS:-2}" --target multizoom
+  fi
+fi
+[[ -x "$exe" ]] || { echo "run.sh: MULTIZOOM=$exe is not an executable" >&2; exit 2; }
+
+threads=()
+[[ -n "${THREADS:-}" ]] && threads=(--threads "$THREADS")
+
+# Keep the configurations next to the results; the paths are given absolutely with --set.
+cp "$here/ic.yaml" "$here/run.yaml" "$out/"
+"$exe" ic plummer "$here/ic.yaml" --set "output.file=$out/ics.hdf5"
+"$exe" run "$here/run.yaml" --set "ics.file=$out/ics.hdf5" --set "output.dir=$out" \
+  "${threads[@]}" "$@"
+
+"$py" "$here/plot_energy.py" "$out" --max-energy-error "${MAX_ENERGY_ERROR:-1e-4}"
+"$py" "$here/plot_lagrangian.py" "$out"
