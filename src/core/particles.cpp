@@ -1,6 +1,7 @@
 #include "multizoom/core/parallel.hpp"
 #include "multizoom/core/particles.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace multizoom {
@@ -52,24 +53,37 @@ std::array<std::uint64_t, kNumTypes> Particles::count_by_type() const {
 }
 
 Diagnostics diagnostics(const Particles& p) {
-  Diagnostics d;
-  double ek = 0, ep = 0, px = 0, py = 0, pz = 0, pabs = 0;
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static) reduction(+ : ek, ep, px, py, pz, pabs) if (n > kParallelThreshold)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const double m = p.mass[i];
-    const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
-    ek += 0.5 * m * v2;
-    ep += 0.5 * m * p.pot[i];
-    px += m * p.vx[i];
-    py += m * p.vy[i];
-    pz += m * p.vz[i];
-    pabs += m * std::sqrt(v2);
+  // Fixed blocks summed serially, then the block sums in order: the result does not depend on the
+  // thread count or scheduling (an OpenMP reduction combines in arrival order).
+  constexpr std::size_t kBlock = 4096;
+  const std::size_t n = p.size();
+  const std::size_t nb = (n + kBlock - 1) / kBlock;
+  std::vector<std::array<double, 6>> part(nb);
+  const std::ptrdiff_t snb = static_cast<std::ptrdiff_t>(nb);
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+  for (std::ptrdiff_t b = 0; b < snb; ++b) {
+    std::array<double, 6> s{};
+    const std::size_t end = std::min(n, static_cast<std::size_t>(b + 1) * kBlock);
+    for (std::size_t i = static_cast<std::size_t>(b) * kBlock; i < end; ++i) {
+      const double m = p.mass[i];
+      const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+      s[0] += 0.5 * m * v2;
+      s[1] += 0.5 * m * p.pot[i];
+      s[2] += m * p.vx[i];
+      s[3] += m * p.vy[i];
+      s[4] += m * p.vz[i];
+      s[5] += m * std::sqrt(v2);
+    }
+    part[b] = s;
   }
-  d.e_kin = ek;
-  d.e_pot = ep;
-  d.momentum = {px, py, pz};
-  d.abs_momentum = pabs;
+  std::array<double, 6> t{};
+  for (const auto& s : part)
+    for (int k = 0; k < 6; ++k) t[k] += s[k];
+  Diagnostics d;
+  d.e_kin = t[0];
+  d.e_pot = t[1];
+  d.momentum = {t[2], t[3], t[4]};
+  d.abs_momentum = t[5];
   return d;
 }
 

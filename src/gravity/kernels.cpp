@@ -8,12 +8,12 @@ namespace {
 // Particle-particle: `self` is the tree index of the target (its own entry is masked out), or
 // UINT32_MAX when the target is not a source.
 Acc particles(const Lists& L, float tx, float ty, float tz, float eps2, std::uint32_t self) {
-  const std::size_t n = L.px.size();
-  const float* __restrict px = L.px.data();
-  const float* __restrict py = L.py.data();
-  const float* __restrict pz = L.pz.data();
-  const float* __restrict pm = L.pm.data();
-  const std::uint32_t* __restrict id = L.pid.data();
+  const std::size_t n = L.n_particles();
+  const float* __restrict px = L.part(0);
+  const float* __restrict py = L.part(1);
+  const float* __restrict pz = L.part(2);
+  const float* __restrict pm = L.part(3);
+  const std::uint32_t* __restrict id = L.pid();
   float ax = 0, ay = 0, az = 0, pot = 0;
 #pragma omp simd reduction(+ : ax, ay, az, pot)
   for (std::size_t j = 0; j < n; ++j) {
@@ -34,11 +34,11 @@ Acc particles(const Lists& L, float tx, float ty, float tz, float eps2, std::uin
 
 // Particle-cell, monopole only.
 Acc cells_monopole(const Lists& L, float tx, float ty, float tz, float eps2) {
-  const std::size_t n = L.cx.size();
-  const float* __restrict cx = L.cx.data();
-  const float* __restrict cy = L.cy.data();
-  const float* __restrict cz = L.cz.data();
-  const float* __restrict cm = L.cm.data();
+  const std::size_t n = L.n_cells();
+  const float* __restrict cx = L.cell(0);
+  const float* __restrict cy = L.cell(1);
+  const float* __restrict cz = L.cell(2);
+  const float* __restrict cm = L.cell(3);
   float ax = 0, ay = 0, az = 0, pot = 0;
 #pragma omp simd reduction(+ : ax, ay, az, pot)
   for (std::size_t j = 0; j < n; ++j) {
@@ -57,17 +57,17 @@ Acc cells_monopole(const Lists& L, float tx, float ty, float tz, float eps2) {
 
 // Particle-cell with quadrupoles.
 Acc cells_quadrupole(const Lists& L, float tx, float ty, float tz, float eps2) {
-  const std::size_t n = L.cx.size();
-  const float* __restrict cx = L.cx.data();
-  const float* __restrict cy = L.cy.data();
-  const float* __restrict cz = L.cz.data();
-  const float* __restrict cm = L.cm.data();
-  const float* __restrict q0 = L.q0.data();
-  const float* __restrict q1 = L.q1.data();
-  const float* __restrict q2 = L.q2.data();
-  const float* __restrict q3 = L.q3.data();
-  const float* __restrict q4 = L.q4.data();
-  const float* __restrict q5 = L.q5.data();
+  const std::size_t n = L.n_cells();
+  const float* __restrict cx = L.cell(0);
+  const float* __restrict cy = L.cell(1);
+  const float* __restrict cz = L.cell(2);
+  const float* __restrict cm = L.cell(3);
+  const float* __restrict q0 = L.cell(4);
+  const float* __restrict q1 = L.cell(5);
+  const float* __restrict q2 = L.cell(6);
+  const float* __restrict q3 = L.cell(7);
+  const float* __restrict q4 = L.cell(8);
+  const float* __restrict q5 = L.cell(9);
   float ax = 0, ay = 0, az = 0, pot = 0;
 #pragma omp simd reduction(+ : ax, ay, az, pot)
   for (std::size_t j = 0; j < n; ++j) {

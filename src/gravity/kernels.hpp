@@ -15,34 +15,58 @@ struct Acc {
   float ax = 0, ay = 0, az = 0, pot = 0;
 };
 
-// Lists of one group walk, reused from group to group (no allocation once warm).
-struct Lists {
-  std::vector<float> px, py, pz, pm;
-  std::vector<std::uint32_t> pid;  // source index (tree order) for the self mask
-  std::vector<float> cx, cy, cz, cm, q0, q1, q2, q3, q4, q5;
-  void clear() {
-    for (auto* v : {&px, &py, &pz, &pm, &cx, &cy, &cz, &cm, &q0, &q1, &q2, &q3, &q4, &q5}) v->clear();
-    pid.clear();
-  }
+// Lists of one group walk, reused from group to group (no allocation once warm). Each list is a
+// set of arrays in one buffer with a shared count, so that adding an entry is one capacity check.
+class Lists {
+ public:
+  static constexpr int kCellFields = 10;  // x y z m q0..q5
+  static constexpr int kPartFields = 4;   // x y z m
+  const float* cell(int f) const { return cbuf_.data() + static_cast<std::size_t>(f) * ccap_; }
+  const float* part(int f) const { return pbuf_.data() + static_cast<std::size_t>(f) * pcap_; }
+  const std::uint32_t* pid() const { return pid_.data(); }
+  std::size_t n_cells() const { return nc_; }
+  std::size_t n_particles() const { return np_; }
+  void clear() { nc_ = np_ = 0; }
   void add_particle(float x, float y, float z, float m, std::uint32_t id) {
-    px.push_back(x);
-    py.push_back(y);
-    pz.push_back(z);
-    pm.push_back(m);
-    pid.push_back(id);
+    if (np_ == pcap_) grow_particles();
+    float* b = pbuf_.data();
+    b[np_] = x;
+    b[pcap_ + np_] = y;
+    b[2 * pcap_ + np_] = z;
+    b[3 * pcap_ + np_] = m;
+    pid_[np_] = id;
+    ++np_;
   }
-  void add_cell(float x, float y, float z, float m, const double* q) {
-    cx.push_back(x);
-    cy.push_back(y);
-    cz.push_back(z);
-    cm.push_back(m);
-    q0.push_back(static_cast<float>(q[0]));
-    q1.push_back(static_cast<float>(q[1]));
-    q2.push_back(static_cast<float>(q[2]));
-    q3.push_back(static_cast<float>(q[3]));
-    q4.push_back(static_cast<float>(q[4]));
-    q5.push_back(static_cast<float>(q[5]));
+  void add_cell(float x, float y, float z, float m, const float* q) {
+    if (nc_ == ccap_) grow_cells();
+    float* b = cbuf_.data() + nc_;
+    b[0] = x;
+    b[ccap_] = y;
+    b[2 * ccap_] = z;
+    b[3 * ccap_] = m;
+    for (int k = 0; k < 6; ++k) b[(4 + k) * ccap_] = q[k];
+    ++nc_;
   }
+
+ private:
+  static void grow(std::vector<float>& buf, std::size_t& cap, std::size_t n, int fields) {
+    const std::size_t ncap = cap == 0 ? 1024 : 2 * cap;
+    std::vector<float> nb(ncap * static_cast<std::size_t>(fields));
+    for (int f = 0; f < fields; ++f)
+      std::copy(buf.begin() + static_cast<std::ptrdiff_t>(f * cap),
+                buf.begin() + static_cast<std::ptrdiff_t>(f * cap + n),
+                nb.begin() + static_cast<std::ptrdiff_t>(f * ncap));
+    buf.swap(nb);
+    cap = ncap;
+  }
+  void grow_cells() { grow(cbuf_, ccap_, nc_, kCellFields); }
+  void grow_particles() {
+    grow(pbuf_, pcap_, np_, kPartFields);
+    pid_.resize(pcap_);
+  }
+  std::vector<float> cbuf_, pbuf_;
+  std::vector<std::uint32_t> pid_;
+  std::size_t ccap_ = 0, pcap_ = 0, nc_ = 0, np_ = 0;
 };
 
 // Sums both lists on the targets tx/ty/tz[0..n) (relative to the group centre) and writes

@@ -226,6 +226,7 @@ void build_octree(Octree& t, const Sources& s, std::array<double, 3> lo, double 
   t.delta.resize(total);
   t.quad.assign(total, {});
   t.trace2.assign(total, 0);
+  t.quadf.assign(total, {});
   auto moments = [&](std::size_t i) {
     const auto c = morton_decode(prefix[i]);
     const double cellsize = size / static_cast<double>(1u << level[i]);
@@ -288,6 +289,7 @@ void build_octree(Octree& t, const Sources& s, std::array<double, 3> lo, double 
     t.cy[i] = Y;
     t.cz[i] = Z;
     t.quad[i] = Q;
+    for (int k = 0; k < 6; ++k) t.quadf[i][k] = static_cast<float>(Q[k]);
     t.trace2[i] = T;
     const double ddx = X - t.gx[i], ddy = Y - t.gy[i], ddz = Z - t.gz[i];
     t.delta[i] = std::sqrt(ddx * ddx + ddy * ddy + ddz * ddz);

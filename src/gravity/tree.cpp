@@ -41,6 +41,7 @@ struct Group {
   double gx, gy, gz;  // bounding-box centre
   double radius;      // half diagonal of the bounding box
   std::uint32_t begin, end;
+  double hx, hy, hz;  // bounding-box half extents
 };
 
 Group group_geometry(const Octree& tt, std::uint32_t node) {
@@ -61,6 +62,9 @@ Group group_geometry(const Octree& tt, std::uint32_t node) {
   g.gz = 0.5 * (mn[2] + mx[2]);
   const double hx = 0.5 * (mx[0] - mn[0]), hy = 0.5 * (mx[1] - mn[1]), hz = 0.5 * (mx[2] - mn[2]);
   g.radius = std::sqrt(hx * hx + hy * hy + hz * hz);
+  g.hx = hx;
+  g.hy = hy;
+  g.hz = hz;
   return g;
 }
 
@@ -92,54 +96,66 @@ struct WalkSetup {
 
 double nearest_shift(double d, double L) { return L * std::nearbyint(d / L); }
 
-// Walks the source tree for one group and fills the interaction lists.
+// Walks the source tree for one group and fills the interaction lists. Distances are compared
+// squared (no square root per node); the periodic variant carries an image shift per stack entry.
+template <bool kPeriodic>
 void walk_group(const WalkSetup& w, const Group& g, double amin, kernel::Lists& lists,
                 std::vector<StackEntry>& stack) {
   const Octree& t = *w.src;
   lists.clear();
   stack.clear();
-  stack.push_back({0, !w.periodic, 0, 0, 0});
+  stack.push_back({0, !kPeriodic, 0, 0, 0});
+  const double theta_inv2 = w.theta_inv * w.theta_inv;
   const double sqrt3 = std::sqrt(3.0);
+  const double tol = w.tol_over_G * amin;
   while (!stack.empty()) {
     StackEntry e = stack.back();
     stack.pop_back();
     const std::uint32_t i = e.node;
     const double side = 2.0 * t.half[i];
-    if (!e.fixed && side <= w.cut_size) {
-      e.sx = nearest_shift(t.cx[i] - g.gx, w.L);
-      e.sy = nearest_shift(t.cy[i] - g.gy, w.L);
-      e.sz = nearest_shift(t.cz[i] - g.gz, w.L);
-      e.fixed = true;
+    if constexpr (kPeriodic) {
+      if (!e.fixed && side <= w.cut_size) {
+        e.sx = nearest_shift(t.cx[i] - g.gx, w.L);
+        e.sy = nearest_shift(t.cy[i] - g.gy, w.L);
+        e.sz = nearest_shift(t.cz[i] - g.gz, w.L);
+        e.fixed = true;
+      }
     }
     const double dx = t.cx[i] - e.sx - g.gx, dy = t.cy[i] - e.sy - g.gy, dz = t.cz[i] - e.sz - g.gz;
     bool accept = false;
-    if (e.fixed) {
-      const double dist = std::sqrt(dx * dx + dy * dy + dz * dz) - g.radius;
+    if (!kPeriodic || e.fixed) {
+      // Distance from the centre of mass to the nearest point of the group's bounding box: the
+      // criterion then holds for every target of the group.
+      const double ex = std::max(0.0, std::abs(dx) - g.hx);
+      const double ey = std::max(0.0, std::abs(dy) - g.hy);
+      const double ez = std::max(0.0, std::abs(dz) - g.hz);
+      const double d2 = ex * ex + ey * ey + ez * ez;
       // Safety: the group must lie outside the sphere around the centre of mass that contains the
       // whole cell.
-      if (dist > sqrt3 * t.half[i] + t.delta[i]) {
-        if (w.opening == Opening::Geometric) {
-          accept = dist > side * w.theta_inv;
-        } else {
-          const double d2 = dist * dist;
-          accept = t.mass[i] * side * side <= w.tol_over_G * amin * d2 * d2;
-        }
+      const double safe = sqrt3 * t.half[i] + t.delta[i];
+      if (d2 > safe * safe) {
+        if (w.opening == Opening::Geometric)
+          accept = d2 > side * side * theta_inv2;
+        else
+          accept = t.mass[i] * side * side <= tol * d2 * d2;
       }
     }
     if (accept) {
       lists.add_cell(static_cast<float>(dx), static_cast<float>(dy), static_cast<float>(dz),
-                     static_cast<float>(t.mass[i]), t.quad[i].data());
+                     static_cast<float>(t.mass[i]), t.quadf[i].data());
     } else if (t.leaf(i)) {
       for (std::uint32_t j = t.begin[i]; j < t.end[i]; ++j) {
         double px = t.x[j] - g.gx, py = t.y[j] - g.gy, pz = t.z[j] - g.gz;
-        if (e.fixed) {
-          px -= e.sx;
-          py -= e.sy;
-          pz -= e.sz;
-        } else {
-          px -= nearest_shift(px, w.L);
-          py -= nearest_shift(py, w.L);
-          pz -= nearest_shift(pz, w.L);
+        if constexpr (kPeriodic) {
+          if (e.fixed) {
+            px -= e.sx;
+            py -= e.sy;
+            pz -= e.sz;
+          } else {
+            px -= nearest_shift(px, w.L);
+            py -= nearest_shift(py, w.L);
+            pz -= nearest_shift(pz, w.L);
+          }
         }
         lists.add_particle(static_cast<float>(px), static_cast<float>(py), static_cast<float>(pz),
                            static_cast<float>(t.m[j]), j);
@@ -277,7 +293,7 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
         for (std::uint32_t c = f + tgt->n_child[node]; c-- > f;) stack.push_back(c);
       } else {
         for (std::uint32_t k = g.begin; k < g.end; ++k)
-          groups.push_back({tgt->x[k], tgt->y[k], tgt->z[k], 0.0, k, k + 1});
+          groups.push_back({tgt->x[k], tgt->y[k], tgt->z[k], 0.0, k, k + 1, 0.0, 0.0, 0.0});
       }
     }
   }
@@ -319,7 +335,10 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
             amin = std::min(amin, std::sqrt(t.ax[o] * t.ax[o] + t.ay[o] * t.ay[o] + t.az[o] * t.az[o]));
           }
         }
-        walk_group(wp, g, amin, lists, stack);
+        if (periodic)
+          walk_group<true>(wp, g, amin, lists, stack);
+        else
+          walk_group<false>(wp, g, amin, lists, stack);
         const std::size_t nt = g.end - g.begin;
         buf.resize(nt);
         for (std::size_t k = 0; k < nt; ++k) {
@@ -339,8 +358,8 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
           t.az[o] = wp.G * buf.az[k];
           t.pot[o] = wp.G * buf.pot[k];
         }
-        n_cell += static_cast<std::uint64_t>(g.end - g.begin) * lists.cx.size();
-        n_part += static_cast<std::uint64_t>(g.end - g.begin) * lists.px.size();
+        n_cell += static_cast<std::uint64_t>(g.end - g.begin) * lists.n_cells();
+        n_part += static_cast<std::uint64_t>(g.end - g.begin) * lists.n_particles();
         if (periodic) ewald_group(*ewald_, cut, g, p_.box, p_.G, *tgt, t);
       }
     }

@@ -89,10 +89,16 @@ Units parse_units(const YAML::Node& u, const std::string& origin) {
   if (n_cgs == 0) return Units::idealised(u["G"] ? u["G"].as<double>() : 1.0);
   Units units = Units::from_cgs(u["length_in_cm"].as<double>(), u["mass_in_g"].as<double>(),
                                 u["velocity_in_cm_per_s"].as<double>());
-  if (u["G"] && std::abs(u["G"].as<double>() / units.G - 1.0) > 1e-6)
-    throw InputError(fmt::format("{}: units.G = {} contradicts the unit system (G = {:.8g} "
-                                 "there); give either G or the unit system", origin,
-                                 u["G"].as<double>(), units.G));
+  if (u["G"]) {
+    // An explicit G overrides the derived one (e.g. GADGET's older 6.672e-8), but only as a
+    // refinement: a value more than 1% away is a mistake in one of the keys.
+    const double g = u["G"].as<double>();
+    if (std::abs(g / units.G - 1.0) > 1e-2)
+      throw InputError(fmt::format("{}: units.G = {} contradicts the unit system (G = {:.8g} "
+                                   "there, CODATA 2018); give either G or the unit system", origin,
+                                   g, units.G));
+    units.G = g;
+  }
   return units;
 }
 

@@ -512,9 +512,12 @@ TEST(RunConfig, PhysicalUnits) {
   EXPECT_NEAR(c.units.G, 43021.93, 1e-6 * 43021.93);
   EXPECT_EQ(c.gravity.G, c.units.G);
   EXPECT_EQ(c.used["units"]["G"].as<double>(), c.units.G);
-  // A consistent G (within 1e-6) is accepted alongside the unit system.
-  EXPECT_NO_THROW(parse(minimal(), {"units.length_in_cm=3.085678e21", "units.mass_in_g=1.989e43",
-                                    "units.velocity_in_cm_per_s=1e5", "units.G=43021.93"}));
+  // An explicit G within 1% of the derived one overrides it (GADGET's G = 6.672e-8 gives
+  // 43007.1 in these units), so runs can match GADGET's constant exactly.
+  const auto g = parse(minimal(), {"units.length_in_cm=3.085678e21", "units.mass_in_g=1.989e43",
+                                   "units.velocity_in_cm_per_s=1e5", "units.G=43007.1"});
+  EXPECT_EQ(g.units.G, 43007.1);
+  EXPECT_EQ(g.gravity.G, 43007.1);
 }
 
 TEST(RunConfig, UnitsPartlyGiven) {
@@ -528,7 +531,7 @@ TEST(RunConfig, UnitsPartlyGiven) {
 
 TEST(RunConfig, UnitsContradictingG) {
   const std::string m = parse_error({"units.length_in_cm=3.085678e21", "units.mass_in_g=1.989e43",
-                                     "units.velocity_in_cm_per_s=1e5", "units.G=43007.1"});
+                                     "units.velocity_in_cm_per_s=1e5", "units.G=43.0071"});
   EXPECT_HAS(m, "units.G");
   EXPECT_HAS(m, "contradicts");
 }
