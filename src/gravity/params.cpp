@@ -29,6 +29,9 @@ config::Section schema() {
   s.keys.push_back(key("enabled", Kind::Bool, "true", "self-gravity on or off"));
   s.keys.push_back(key("softening", Kind::Double, std::nullopt,
                        "Plummer softening length eps (internal units); required when enabled", 0.0));
+  s.keys.push_back(key("softening_kernel", Kind::String, "plummer",
+                       "plummer, or spline (cubic spline of support 2.8 softening, GADGET's "
+                       "Plummer-equivalent convention)"));
   s.keys.push_back(key("method", Kind::String, "tree", "tree (Barnes-Hut) or direct (summation)"));
   s.keys.push_back(key("opening", Kind::String, "geometric",
                        "tree opening criterion: geometric (Barnes-Hut theta) or relative (GADGET)"));
@@ -57,6 +60,11 @@ Params parse(const YAML::Node& sec, double G, const std::string& origin) {
   if (p.method != "tree" && p.method != "direct")
     throw InputError(fmt::format("{}: gravity.method: '{}' is not one of tree, direct", origin,
                                  p.method));
+  const std::string sk = sec["softening_kernel"].as<std::string>();
+  if (sk != "plummer" && sk != "spline")
+    throw InputError(fmt::format("{}: gravity.softening_kernel: '{}' is not one of plummer, spline",
+                                 origin, sk));
+  p.spline = sk == "spline";
   const std::string op = sec["opening"].as<std::string>();
   if (op == "geometric") p.opening = Opening::Geometric;
   else if (op == "relative") p.opening = Opening::Relative;

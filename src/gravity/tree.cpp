@@ -90,7 +90,7 @@ struct WalkSetup {
   Opening opening;
   double theta_inv;
   double tol_over_G;  // relative criterion: M s^2 / d^4 <= (alpha / G) |a_old|
-  float eps2;
+  kernel::Softening soft;
   double G;
 };
 
@@ -312,7 +312,9 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
   WalkSetup w{&src, tgt, t.same_as_sources, periodic, p_.box,
               periodic ? p_.ewald_cut * p_.box : std::numeric_limits<double>::infinity(),
               p_.quadrupole, p_.opening, 1.0 / p_.opening_angle, p_.tolerance / p_.G,
-              static_cast<float>(p_.softening * p_.softening), p_.G};
+              kernel::Softening{p_.spline, static_cast<float>(p_.softening * p_.softening),
+                                static_cast<float>(kSplineFactor * p_.softening)},
+              p_.G};
   // The relative criterion needs previous accelerations: without them, a geometric pass first.
   const bool first_pass = p_.opening == Opening::Relative && !t.previous_valid;
   std::uint64_t n_cell = 0, n_part = 0;
@@ -349,7 +351,7 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
           buf.self[k] = t.same_as_sources ? kk : std::numeric_limits<std::uint32_t>::max();
         }
         kernel::group_kernel(lists, buf.tx.data(), buf.ty.data(), buf.tz.data(), buf.self.data(), nt,
-                             wp.eps2, wp.quadrupole, buf.ax.data(), buf.ay.data(), buf.az.data(),
+                             wp.soft, wp.quadrupole, buf.ax.data(), buf.ay.data(), buf.az.data(),
                              buf.pot.data());
         for (std::size_t k = 0; k < nt; ++k) {
           const std::uint32_t o = tgt->index[g.begin + k];

@@ -28,10 +28,12 @@ void Progress::update(std::uint64_t step, double time) {
 }
 
 void Progress::finish(std::uint64_t step, double time) {
-  print(step, time, true);
+  // Plain output already ends with the last step's line; a terminal line is finished off.
+  if (tty_ || step != last_step_) print(step, time, true);
 }
 
 void Progress::print(std::uint64_t step, double time, bool final) {
+  last_step_ = step;
   const double now = wall_seconds();
   last_print_ = now;
   const double el = now - start_;

@@ -1,5 +1,5 @@
 #pragma once
-/// Direct summation with Plummer softening: O(N_sources x N_targets), OpenMP over targets,
+/// Direct summation with Plummer (or cubic-spline) softening: O(N_sources x N_targets), OpenMP over targets,
 /// vectorised over sources, double precision. The reference against which the tree is tested.
 /// In a periodic cube every pair takes the nearest image (Plummer-softened) plus the Ewald
 /// correction interpolated from the table; the particle's own images and the background add the
@@ -25,6 +25,7 @@ class DirectSummation final : public Solver {
   void compute_periodic(const Sources& s, const Targets& t) const;
   double G_;
   double eps2_;
+  double hinv_;  // 1 / spline support (0: Plummer)
   double box_;
   std::shared_ptr<EwaldTable> ewald_;
 };

@@ -24,7 +24,8 @@ enum class Opening {
 struct Params {
   bool enabled = true;         ///< gravity on or off
   double G = 1.0;              ///< Newton's constant in internal units (from the `units` section)
-  double softening = 0.0;      ///< Plummer softening length eps (phi = -G m / sqrt(r^2 + eps^2))
+  double softening = 0.0;      ///< softening length eps (Plummer, or Plummer-equivalent for spline)
+  bool spline = false;         ///< cubic-spline softening with support h = 2.8 eps (else Plummer)
   std::string method = "tree"; ///< "tree" or "direct"
   double opening_angle = 0.8;  ///< tree opening angle theta (geometric criterion)
   Opening opening = Opening::Geometric;  ///< opening criterion
@@ -36,6 +37,10 @@ struct Params {
   int ewald_table = 64;        ///< Ewald correction table intervals per axis on [0, L/2]
   double ewald_cut = 0.125;    ///< correction summed over nodes of side <= ewald_cut * L
 };
+
+/// Spline support per Plummer-equivalent softening length (GADGET's convention: h = 2.8 eps gives
+/// the same potential minimum -G m / eps as Plummer softening).
+inline constexpr double kSplineFactor = 2.8;
 
 /// The `gravity` section of the configuration schema.
 config::Section schema();

@@ -23,6 +23,7 @@ class Progress {
   double start_;
   double last_print_;
   long long next_plain_ = 0;
+  std::uint64_t last_step_ = ~std::uint64_t{0};
 };
 
 }  // namespace multizoom::leapfrog
