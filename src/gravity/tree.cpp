@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "kernels.hpp"
+#include "multizoom/core/parallel.hpp"
 #include "multizoom/core/timers.hpp"
 #include "octree.hpp"
 
@@ -78,8 +79,38 @@ struct TargetBuffer {
   }
 };
 
+// What the walk reads of a node, packed in one cache line (the Octree's arrays are separate).
+struct alignas(64) WalkNode {
+  double cx, cy, cz;       // centre of mass
+  double ms2;              // mass * side^2 (relative criterion)
+  double safe2;            // (sqrt(3) side / 2 + delta)^2: closer groups must open the node
+  double open2;            // (side / theta)^2 (geometric criterion)
+  float side;              // cell side
+  float mass;              // total mass (single precision, for the lists)
+  std::int32_t first_child;
+  std::uint32_t begin, end;
+  std::uint8_t n_child;
+};
+
+std::vector<WalkNode> walk_nodes(const Octree& t, double theta) {
+  const std::size_t n = t.n_nodes();
+  std::vector<WalkNode> w(n);
+  const double sqrt3 = std::sqrt(3.0);
+  const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) if (sn > kParallelThreshold)
+  for (std::ptrdiff_t i = 0; i < sn; ++i) {
+    const double side = 2.0 * t.half[i];
+    const double safe = sqrt3 * t.half[i] + t.delta[i];
+    w[i] = {t.cx[i], t.cy[i], t.cz[i], t.mass[i] * side * side, safe * safe,
+            side * side / (theta * theta), static_cast<float>(side), static_cast<float>(t.mass[i]),
+            t.first_child[i], t.begin[i], t.end[i], t.n_child[i]};
+  }
+  return w;
+}
+
 // Everything the walk of one call shares (read-only during the walk).
 struct WalkSetup {
+  const WalkNode* nodes;
   const Octree* src;
   const Octree* tgt;
   bool same;
@@ -102,49 +133,41 @@ template <bool kPeriodic>
 void walk_group(const WalkSetup& w, const Group& g, double amin, kernel::Lists& lists,
                 std::vector<StackEntry>& stack) {
   const Octree& t = *w.src;
+  const WalkNode* nodes = w.nodes;
   lists.clear();
   stack.clear();
   stack.push_back({0, !kPeriodic, 0, 0, 0});
-  const double theta_inv2 = w.theta_inv * w.theta_inv;
-  const double sqrt3 = std::sqrt(3.0);
   const double tol = w.tol_over_G * amin;
+  const bool geometric = w.opening == Opening::Geometric;
   while (!stack.empty()) {
     StackEntry e = stack.back();
     stack.pop_back();
-    const std::uint32_t i = e.node;
-    const double side = 2.0 * t.half[i];
+    const WalkNode& nd = nodes[e.node];
     if constexpr (kPeriodic) {
-      if (!e.fixed && side <= w.cut_size) {
-        e.sx = nearest_shift(t.cx[i] - g.gx, w.L);
-        e.sy = nearest_shift(t.cy[i] - g.gy, w.L);
-        e.sz = nearest_shift(t.cz[i] - g.gz, w.L);
+      if (!e.fixed && nd.side <= w.cut_size) {
+        e.sx = nearest_shift(nd.cx - g.gx, w.L);
+        e.sy = nearest_shift(nd.cy - g.gy, w.L);
+        e.sz = nearest_shift(nd.cz - g.gz, w.L);
         e.fixed = true;
       }
     }
-    const double dx = t.cx[i] - e.sx - g.gx, dy = t.cy[i] - e.sy - g.gy, dz = t.cz[i] - e.sz - g.gz;
+    const double dx = nd.cx - e.sx - g.gx, dy = nd.cy - e.sy - g.gy, dz = nd.cz - e.sz - g.gz;
     bool accept = false;
     if (!kPeriodic || e.fixed) {
       // Distance from the centre of mass to the nearest point of the group's bounding box: the
-      // criterion then holds for every target of the group.
+      // criterion then holds for every target of the group. Safety: the group must lie outside
+      // the sphere around the centre of mass that contains the whole cell.
       const double ex = std::max(0.0, std::abs(dx) - g.hx);
       const double ey = std::max(0.0, std::abs(dy) - g.hy);
       const double ez = std::max(0.0, std::abs(dz) - g.hz);
       const double d2 = ex * ex + ey * ey + ez * ez;
-      // Safety: the group must lie outside the sphere around the centre of mass that contains the
-      // whole cell.
-      const double safe = sqrt3 * t.half[i] + t.delta[i];
-      if (d2 > safe * safe) {
-        if (w.opening == Opening::Geometric)
-          accept = d2 > side * side * theta_inv2;
-        else
-          accept = t.mass[i] * side * side <= tol * d2 * d2;
-      }
+      if (d2 > nd.safe2) accept = geometric ? d2 > nd.open2 : nd.ms2 <= tol * d2 * d2;
     }
     if (accept) {
       lists.add_cell(static_cast<float>(dx), static_cast<float>(dy), static_cast<float>(dz),
-                     static_cast<float>(t.mass[i]), t.quadf[i].data());
-    } else if (t.leaf(i)) {
-      for (std::uint32_t j = t.begin[i]; j < t.end[i]; ++j) {
+                     nd.mass, t.quadf[e.node].data());
+    } else if (nd.first_child < 0) {
+      for (std::uint32_t j = nd.begin; j < nd.end; ++j) {
         double px = t.x[j] - g.gx, py = t.y[j] - g.gy, pz = t.z[j] - g.gz;
         if constexpr (kPeriodic) {
           if (e.fixed) {
@@ -161,8 +184,8 @@ void walk_group(const WalkSetup& w, const Group& g, double amin, kernel::Lists& 
                            static_cast<float>(t.m[j]), j);
       }
     } else {
-      const std::uint32_t f = static_cast<std::uint32_t>(t.first_child[i]);
-      for (std::uint32_t c = f + t.n_child[i]; c-- > f;) stack.push_back({c, e.fixed, e.sx, e.sy, e.sz});
+      const std::uint32_t f = static_cast<std::uint32_t>(nd.first_child);
+      for (std::uint32_t c = f + nd.n_child; c-- > f;) stack.push_back({c, e.fixed, e.sx, e.sy, e.sz});
     }
   }
 }
@@ -309,7 +332,8 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
     return;
   }
 
-  WalkSetup w{&src, tgt, t.same_as_sources, periodic, p_.box,
+  const std::vector<WalkNode> wnodes = walk_nodes(src, p_.opening_angle);
+  WalkSetup w{wnodes.data(), &src, tgt, t.same_as_sources, periodic, p_.box,
               periodic ? p_.ewald_cut * p_.box : std::numeric_limits<double>::infinity(),
               p_.quadrupole, p_.opening, 1.0 / p_.opening_angle, p_.tolerance / p_.G,
               kernel::Softening{p_.spline, static_cast<float>(p_.softening * p_.softening),
