@@ -7,9 +7,10 @@
 namespace multizoom {
 
 void Particles::resize(std::size_t n) {
-  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &ax, &ay, &az, &pot, &mass}) v->resize(n, 0.0);
+  for (const auto& f : kDoubleFields) (this->*f.member).resize(n, 0.0);
   id.resize(n, 0);
   type.resize(n, 0);
+  phase.resize(n, 0);
 }
 
 void Particles::push_back(std::uint8_t t, std::uint64_t ident, double m, std::array<double, 3> pos,
@@ -20,10 +21,11 @@ void Particles::push_back(std::uint8_t t, std::uint64_t ident, double m, std::ar
   vx.push_back(vel[0]);
   vy.push_back(vel[1]);
   vz.push_back(vel[2]);
-  for (auto* v : {&ax, &ay, &az, &pot}) v->push_back(0.0);
+  for (auto* v : {&ax, &ay, &az, &pot, &u, &rho, &hsml}) v->push_back(0.0);
   mass.push_back(m);
   id.push_back(ident);
   type.push_back(t);
+  phase.push_back(0);
 }
 
 namespace {
@@ -39,11 +41,12 @@ void apply(std::vector<T>& v, std::span<const std::size_t> perm, std::vector<T>&
 
 void Particles::permute(std::span<const std::size_t> perm) {
   std::vector<double> sd;
-  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &ax, &ay, &az, &pot, &mass}) apply(*v, perm, sd);
+  for (const auto& f : kDoubleFields) apply(this->*f.member, perm, sd);
   std::vector<std::uint64_t> si;
   apply(id, perm, si);
   std::vector<std::uint8_t> st;
   apply(type, perm, st);
+  apply(phase, perm, st);
 }
 
 std::array<std::uint64_t, kNumTypes> Particles::count_by_type() const {
@@ -58,11 +61,11 @@ Diagnostics diagnostics(const Particles& p) {
   constexpr std::size_t kBlock = 4096;
   const std::size_t n = p.size();
   const std::size_t nb = (n + kBlock - 1) / kBlock;
-  std::vector<std::array<double, 6>> part(nb);
+  std::vector<std::array<double, 7>> part(nb);
   const std::ptrdiff_t snb = static_cast<std::ptrdiff_t>(nb);
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t b = 0; b < snb; ++b) {
-    std::array<double, 6> s{};
+    std::array<double, 7> s{};
     const std::size_t end = std::min(n, static_cast<std::size_t>(b + 1) * kBlock);
     for (std::size_t i = static_cast<std::size_t>(b) * kBlock; i < end; ++i) {
       const double m = p.mass[i];
@@ -73,17 +76,19 @@ Diagnostics diagnostics(const Particles& p) {
       s[3] += m * p.vy[i];
       s[4] += m * p.vz[i];
       s[5] += m * std::sqrt(v2);
+      s[6] += m * p.u[i];
     }
     part[b] = s;
   }
-  std::array<double, 6> t{};
+  std::array<double, 7> t{};
   for (const auto& s : part)
-    for (int k = 0; k < 6; ++k) t[k] += s[k];
+    for (int k = 0; k < 7; ++k) t[k] += s[k];
   Diagnostics d;
   d.e_kin = t[0];
   d.e_pot = t[1];
   d.momentum = {t[2], t[3], t[4]};
   d.abs_momentum = t[5];
+  d.e_therm = t[6];
   return d;
 }
 

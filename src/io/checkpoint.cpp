@@ -10,19 +10,6 @@
 
 namespace multizoom::io {
 
-namespace {
-// Name and member pointer of every double array that a checkpoint carries.
-struct Field {
-  const char* name;
-  std::vector<double> Particles::*member;
-};
-constexpr Field kFields[] = {{"x", &Particles::x},     {"y", &Particles::y},
-                             {"z", &Particles::z},     {"vx", &Particles::vx},
-                             {"vy", &Particles::vy},   {"vz", &Particles::vz},
-                             {"ax", &Particles::ax},   {"ay", &Particles::ay},
-                             {"az", &Particles::az},   {"pot", &Particles::pot},
-                             {"mass", &Particles::mass}};
-}  // namespace
 
 std::string checkpoint_name(std::uint64_t step) { return fmt::format("checkpoint_{:010d}.hdf5", step); }
 
@@ -41,9 +28,10 @@ void write_checkpoint(const std::filesystem::path& file, const Particles& p, con
     h5::write_attr(st.get(), "CodeVersion", code_version());
     h5::Handle g = h5::create_group(f.get(), "Particles");
     const hsize_t n = p.size();
-    for (const auto& fld : kFields) h5::write_doubles(g.get(), fld.name, (p.*fld.member).data(), n, 1);
+    for (const auto& fld : kDoubleFields) h5::write_doubles(g.get(), fld.name, (p.*fld.member).data(), n, 1);
     h5::write_u64(g.get(), "id", p.id.data(), n);
     h5::write_u8(g.get(), "type", p.type.data(), n);
+    h5::write_u8(g.get(), "phase", p.phase.data(), n);
     h5::commit(f, tmp, final_path);
   } catch (...) {
     std::error_code ec;
@@ -69,14 +57,15 @@ Particles read_checkpoint(const std::filesystem::path& file, RunState& s) {
   h5::Handle g = h5::open_group(f.get(), "Particles");
   const std::string pw = name + ": /Particles";
   Particles p;
-  for (const auto& fld : kFields) p.*fld.member = h5::read_doubles(g.get(), fld.name, pw);
+  for (const auto& fld : kDoubleFields) p.*fld.member = h5::read_doubles(g.get(), fld.name, pw);
   p.id = h5::read_u64(g.get(), "id", pw);
   p.type = h5::read_u8(g.get(), "type", pw);
-  for (const auto& fld : kFields)
+  p.phase = h5::read_u8(g.get(), "phase", pw);
+  for (const auto& fld : kDoubleFields)
     if ((p.*fld.member).size() != p.id.size())
       throw InputError(fmt::format("{}/{}: length differs from /Particles/id", pw, fld.name));
-  if (p.type.size() != p.id.size())
-    throw InputError(fmt::format("{}/type: length differs from /Particles/id", pw));
+  if (p.type.size() != p.id.size() || p.phase.size() != p.id.size())
+    throw InputError(fmt::format("{}/type, phase: length differs from /Particles/id", pw));
   return p;
 }
 

@@ -146,10 +146,39 @@ Snapshot read_snapshot(const std::filesystem::path& path) {
       if (!(mass[i] > 0))
         throw InputError(fmt::format("{}/Masses: mass {} of particle {} (ID {}) is not positive",
                                      what, mass[i], i, ids[i]));
+    const std::size_t first = p.size();
     for (std::size_t i = 0; i < n; ++i)
       p.push_back(static_cast<std::uint8_t>(t), ids[i], mass[i],
                   {pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]},
                   {vel[3 * i], vel[3 * i + 1], vel[3 * i + 2]});
+    if (t == static_cast<int>(Species::Gas)) {
+      // Optional gas fields: each finite and non-negative where present.
+      auto optional_field = [&](const char* ds, std::vector<double>& dst) {
+        if (!h5::exists(grp.get(), ds)) return;
+        check_shape(ds, 1);
+        const auto v = h5::read_doubles(grp.get(), ds, what);
+        require_finite(v, file, "/" + g + "/" + ds, 1);
+        for (std::size_t i = 0; i < n; ++i) {
+          if (v[i] < 0)
+            throw InputError(fmt::format("{}/{}: value {} of particle {} (ID {}) is negative", what,
+                                         ds, v[i], i, ids[i]));
+          dst[first + i] = v[i];
+        }
+      };
+      optional_field("InternalEnergy", p.u);
+      optional_field("Density", p.rho);
+      optional_field("SmoothingLength", p.hsml);
+      if (h5::exists(grp.get(), "Phase")) {
+        check_shape("Phase", 1);
+        const auto ph = h5::read_u8(grp.get(), "Phase", what);
+        for (std::size_t i = 0; i < n; ++i) {
+          if (ph[i] > 1)
+            throw InputError(fmt::format("{}/Phase: value {} of particle {} (ID {}) is not 0 (warm) "
+                                         "or 1 (cold)", what, ph[i], i, ids[i]));
+          p.phase[first + i] = ph[i];
+        }
+      }
+    }
   }
   // Unique IDs across all types.
   std::vector<std::uint64_t> sorted = p.id;
@@ -268,6 +297,17 @@ void write_snapshot(const std::filesystem::path& file, const Particles& p, const
       h5::write_u64(g.get(), "ParticleIDs", ids.data(), n);
       gather1(idx, p.mass, buf);
       h5::write_doubles(g.get(), "Masses", buf.data(), n, 1);
+      if (t == static_cast<int>(Species::Gas)) {
+        gather1(idx, p.u, buf);
+        h5::write_doubles(g.get(), "InternalEnergy", buf.data(), n, 1);
+        gather1(idx, p.rho, buf);
+        h5::write_doubles(g.get(), "Density", buf.data(), n, 1);
+        gather1(idx, p.hsml, buf);
+        h5::write_doubles(g.get(), "SmoothingLength", buf.data(), n, 1);
+        std::vector<std::uint8_t> ph;
+        gather1(idx, p.phase, ph);
+        h5::write_u8(g.get(), "Phase", ph.data(), n);
+      }
       if (info.with_gravity) {
         gather3(idx, p.ax, p.ay, p.az, buf);
         h5::write_doubles(g.get(), "Acceleration", buf.data(), n, 3);
