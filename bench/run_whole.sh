@@ -41,7 +41,8 @@ t_end=$(awk -v s="$steps" -v dt="$dt" 'BEGIN { printf "%.10g", s * dt }')
 timer=()
 [[ -x /usr/bin/time ]] && timer=(/usr/bin/time -v)
 
-echo "multizoom run, Plummer sphere N = $n, $steps steps, $(nproc) cores ($(cut -d' ' -f1 /proc/loadavg) load):"
+echo "multizoom run, Plummer sphere N = $n, $steps steps, $(nproc) cores ($(cut -d' ' -f1 /proc/loadavg) load," \
+  "OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-unset}):"
 printf '%-8s %-8s %10s %10s %14s %10s\n' gravity threads wall_s steps/s particles/s peak_MiB
 for method in $methods; do
   for threads in 1 2; do

@@ -7,12 +7,14 @@
 #   MULTIZOOM  executable to run (default: build/multizoom of this repository, built if missing)
 #   THREADS    OpenMP threads (default: the OpenMP default, i.e. all cores)
 #   MAX_ENERGY_ERROR  fail when max |E - E0| / |E0| exceeds it (default 1e-4)
+#   OMP_WAIT_POLICY   default passive here: idle OpenMP threads sleep instead of spinning (on cores
+#                     shared with other jobs, spinning makes 2-thread runs several times slower)
 # Writes OUTDIR/{ics.hdf5, snapshot_000N.hdf5, timeline.csv, used_parameters.yaml, checkpoints/,
 # energy.png, lagrangian.png}. Extra arguments are passed to `multizoom run`.
 set -euo pipefail
 
 if [[ $# -lt 1 || "$1" == -h || "$1" == --help ]]; then
-  sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'
   [[ $# -lt 1 ]] && exit 2 || exit 0
 fi
 
@@ -22,6 +24,7 @@ mkdir -p "$1"
 out=$(cd "$1" && pwd)
 shift
 py=/usr/bin/python3  # Debian's Python, which has numpy, h5py and matplotlib
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 
 if [[ -n "${MULTIZOOM:-}" ]]; then
   exe=$MULTIZOOM
