@@ -38,14 +38,16 @@ void real_term(const double R[3], bool subtract_newton, EwaldValue& v) {
   if (subtract_newton) erfc_term -= 1.0;  // becomes -erf(ar): smooth at r -> 0
   double q, qp, pot;
   if (subtract_newton && ar < 1e-3) {
-    // Series of the n = 0 correction near the origin.
-    const double a3 = kAlpha * kAlpha * kAlpha;
-    pot = 2.0 * kAlpha / kSqrtPi;  // (erf(ar)/r) -> 2 alpha / sqrt(pi); potential is -(erfc-1)/r
-    q = -4.0 * a3 / (3.0 * kSqrtPi);
-    qp = 0.0;
+    // Series of the n = 0 correction near the origin (x = alpha r; terms left out are O(x^6)
+    // relative): potential erf(x)/r, q = (-erf(x) + 2x/sqrt(pi) exp(-x^2)) / r^3, q'/r.
+    const double x2 = ar * ar, s = 2.0 / kSqrtPi;
+    const double a3 = kAlpha * kAlpha * kAlpha, a5 = a3 * kAlpha * kAlpha;
+    pot = s * kAlpha * (1.0 - x2 / 3.0 + x2 * x2 / 10.0);
+    q = s * a3 * (-2.0 / 3.0 + 0.4 * x2 - x2 * x2 / 7.0);
+    const double qp_over_r = s * a5 * (0.8 - 4.0 / 7.0 * x2);
     v.pot += pot;
     for (int a = 0; a < 3; ++a) v.f[a] -= q * R[a];
-    add_sym(v.J, 0.0, R, R, -q);
+    add_sym(v.J, -qp_over_r, R, R, -q);
     return;
   }
   pot = -erfc_term / r;

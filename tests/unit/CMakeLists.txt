@@ -21,3 +21,24 @@ multizoom_unit_test(test_io multizoom_io ${HDF5_C_LIBRARIES})
 target_include_directories(test_io PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(test_io PRIVATE ${HDF5_DEFINITIONS}
                            MULTIZOOM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+
+# Tree gravity and Ewald summation. The periodic tests use the 64-interval Ewald table, computed
+# once (a few seconds) and cached in the build tree rather than the user's ~/.cache.
+set(MULTIZOOM_TEST_CACHE ${CMAKE_CURRENT_BINARY_DIR}/cache)
+foreach(name test_tree test_ewald)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE multizoom_gravity multizoom_ics GTest::gtest_main multizoom_warnings)
+  gtest_discover_tests(${name} PROPERTIES LABELS unit ENVIRONMENT "MULTIZOOM_CACHE=${MULTIZOOM_TEST_CACHE}"
+                       DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# The acceptance cases of the tree solver at full size (Hernquist N = 1e5, lambs30k, the GADGET-4
+# z = 0 box), printing the error tables: label `long` (ctest -L long), skipped by .ci/run.
+add_executable(test_tree_accuracy test_tree_accuracy.cpp)
+target_link_libraries(test_tree_accuracy PRIVATE multizoom_gravity multizoom_ics multizoom_io
+                      ${HDF5_C_LIBRARIES} GTest::gtest_main multizoom_warnings)
+target_include_directories(test_tree_accuracy PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(test_tree_accuracy PRIVATE ${HDF5_DEFINITIONS}
+                           MULTIZOOM_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+gtest_discover_tests(test_tree_accuracy PROPERTIES LABELS long ENVIRONMENT
+                     "MULTIZOOM_CACHE=${MULTIZOOM_TEST_CACHE}" TIMEOUT 1800 DISCOVERY_TIMEOUT 60)
