@@ -6,12 +6,14 @@
 //  - lambs30k (30,000 clustered particles, shared/data): the reference accelerations shipped with
 //    the file (ReferenceAccelerationIsolated, and ReferenceAccelerationPeriodic with the unit box
 //    periodic), eps = 0, all particles.
-// Times: wall seconds of one full self-gravity computation (all targets), best of REPEAT (default 3),
-// with THREADS OpenMP threads (default 1).
+// Times: wall seconds and process CPU seconds of one full self-gravity computation (all targets),
+// each the best of REPEAT (default 3), with THREADS OpenMP threads (default 1); with one thread the
+// CPU time is the per-core cost, much less sensitive to other load than the wall time.
 //
 // Usage: accuracy_table [N]       (N of the Hernquist sphere, default 100000)
 #include <hdf5.h>
 #include <omp.h>
+#include <time.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -33,17 +35,24 @@ int env_int(const char* name, int dflt) {
   return v && *v ? std::atoi(v) : dflt;
 }
 
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 struct Timed {
-  double best_s;
+  double best_s, best_cpu_s;
   double node_int, part_int;  // per particle
 };
 
 Timed time_tree(const gravity::TreeSolver& solver, Particles& p, int repeat) {
-  Timed t{1e300, 0, 0};
+  Timed t{1e300, 1e300, 0, 0};
   for (int r = 0; r < repeat; ++r) {
-    const double t0 = multizoom::wall_seconds();
+    const double t0 = multizoom::wall_seconds(), c0 = cpu_seconds();
     gravity::compute_self_gravity(solver, p);
     t.best_s = std::min(t.best_s, multizoom::wall_seconds() - t0);
+    t.best_cpu_s = std::min(t.best_cpu_s, cpu_seconds() - c0);
   }
   const double n = static_cast<double>(p.size());
   t.node_int = static_cast<double>(solver.stats().cell_interactions) / n;
@@ -69,8 +78,8 @@ std::vector<double> read_vec3(const std::string& file, const std::string& dset) 
 
 void header() {
   std::printf("| theta | multipoles | acc. error median | 99th pct | max | pot. error median | "
-              "node int./part. | particle int./part. | time (s) | particles/s |\n");
-  std::printf("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+              "node int./part. | particle int./part. | time (s) | CPU time (s) | particles/s (CPU) |\n");
+  std::printf("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
 }
 
 }  // namespace
@@ -123,11 +132,11 @@ int main(int argc, char** argv) {
                        std::sqrt(rax[k] * rax[k] + ray[k] * ray[k] + raz[k] * raz[k]));
           ep.push_back(std::abs(p.pot[i] - rpot[k]) / std::abs(rpot[k]));
         }
-        std::printf("| %.1f | %s | %.3f%% | %.3f%% | %.2f%% | %.4f%% | %.0f | %.0f | %.3f | %.3g |\n",
+        std::printf("| %.1f | %s | %.3f%% | %.3f%% | %.2f%% | %.4f%% | %.0f | %.0f | %.3f | %.3f | %.3g |\n",
                     theta, quad ? "quadrupole" : "monopole", 100 * bench::quantile(ea, 0.5),
                     100 * bench::quantile(ea, 0.99), 100 * bench::quantile(ea, 1.0),
                     100 * bench::quantile(ep, 0.5), tm.node_int, tm.part_int, tm.best_s,
-                    static_cast<double>(n) / tm.best_s);
+                    tm.best_cpu_s, static_cast<double>(n) / tm.best_cpu_s);
         std::fflush(stdout);
       }
     }
@@ -153,7 +162,7 @@ int main(int argc, char** argv) {
                 p.size(), periodic ? "periodic unit box (Ewald)" : "isolated", dset.c_str(), threads,
                 repeat);
     std::printf("| theta | multipoles | acc. error median | RMS | 99th pct | max | node int./part. | "
-                "particle int./part. | time (s) |\n|---:|---|---:|---:|---:|---:|---:|---:|---:|\n");
+                "particle int./part. | time (s) | CPU time (s) |\n|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (bool quad : {true, false}) {
       for (double theta : thetas) {
         gp.opening_angle = theta;
@@ -167,10 +176,10 @@ int main(int argc, char** argv) {
           ea.push_back(std::sqrt(dx * dx + dy * dy + dz * dz) /
                        std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]));
         }
-        std::printf("| %.1f | %s | %.3f%% | %.3f%% | %.3f%% | %.2f%% | %.0f | %.0f | %.4f |\n", theta,
+        std::printf("| %.1f | %s | %.3f%% | %.3f%% | %.3f%% | %.2f%% | %.0f | %.0f | %.4f | %.4f |\n", theta,
                     quad ? "quadrupole" : "monopole", 100 * bench::quantile(ea, 0.5),
                     100 * bench::rms(ea), 100 * bench::quantile(ea, 0.99),
-                    100 * bench::quantile(ea, 1.0), tm.node_int, tm.part_int, tm.best_s);
+                    100 * bench::quantile(ea, 1.0), tm.node_int, tm.part_int, tm.best_s, tm.best_cpu_s);
         std::fflush(stdout);
       }
     }

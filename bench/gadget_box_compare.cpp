@@ -9,10 +9,15 @@
 // REPEAT (default 5) computations that use the previous result as |a_old| (as in a run); the time
 // is the median of those, the errors are those of the last. The Ewald table is loaded/computed
 // when the solver is made, outside the timing. THREADS (default 2) OpenMP threads; EWALD_CUT and
-// EWALD_TABLE override gravity.ewald_cut (0.125) and gravity.ewald_table (64).
+// EWALD_TABLE override gravity.ewald_cut (0.125) and gravity.ewald_table (64); SPLINE=1 uses
+// GADGET's cubic-spline softening (h = 2.8 eps) in both the tree and the reference. "CPU s / thread":
+// the process CPU time of a computation divided by THREADS (median), close to the wall time a
+// quiet machine gives (OpenMP threads spin while they wait), far less sensitive to other load.
 //
 // Usage: gadget_box_compare [TOL ...]     (relative tolerances; default 0.005 0.01 0.02 0.03 0.05)
 #include <omp.h>
+
+#include <time.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -31,6 +36,12 @@ namespace {
 int env_int(const char* name, int dflt) {
   const char* v = std::getenv(name);
   return v && *v ? std::atoi(v) : dflt;
+}
+// CPU seconds of the whole process (all threads).
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 }  // namespace
 
@@ -57,6 +68,7 @@ int main(int argc, char** argv) {
   gp.box = snap.info.box[0];
   if (const char* v = std::getenv("EWALD_CUT"); v && *v) gp.ewald_cut = std::atof(v);
   if (const char* v = std::getenv("EWALD_TABLE"); v && *v) gp.ewald_table = std::atoi(v);
+  if (const char* v = std::getenv("SPLINE"); v && *v == '1') gp.spline = true;
 
   // Reference on 300 random targets.
   const auto sub = bench::random_subset(n, 300, 17);
@@ -85,12 +97,15 @@ int main(int argc, char** argv) {
   };
 
   std::printf("GADGET-4 z = 0 box: %zu particles, L = %g, eps = %g, %d thread(s); reference: direct "
-              "Ewald summation on %zu random targets; time: median of %d; ewald_cut %g, ewald_table %d\n\n",
-              n, gp.box, gp.softening, threads, sub.size(), repeat, gp.ewald_cut, gp.ewald_table);
+              "Ewald summation on %zu random targets; time: median of %d; %s softening, ewald_cut %g, "
+              "ewald_table %d\n\n",
+              n, gp.box, gp.softening, threads, sub.size(), repeat,
+              gp.spline ? "cubic-spline (GADGET's, h = 2.8 eps)" : "Plummer", gp.ewald_cut,
+              gp.ewald_table);
   std::printf("| criterion | first: median | first: 99th | first: time (s) | median | 99th pct | max | "
-              "time (s) | particles/s | node int./part. | particle int./part. | groups |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  std::printf("| GADGET-4, relative 0.005 | | | | 0.29%% | 0.76%% | | 0.83 | %.3g | | | |\n",
+              "time (s) | CPU s / thread | particles/s | node int./part. | particle int./part. | groups |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("| GADGET-4, relative 0.005 | | | | 0.29%% | 0.76%% | | 0.83 | | %.3g | | | |\n",
               static_cast<double>(n) / 0.83);
 
   struct Setting {
@@ -116,19 +131,22 @@ int main(int argc, char** argv) {
     const double first_s = multizoom::wall_seconds() - t0;
     errors(ea);
     const double first_med = bench::quantile(ea, 0.5), first_99 = bench::quantile(ea, 0.99);
-    std::vector<double> times;
+    std::vector<double> times, cpus;
     const bool prev = st.op == gravity::Opening::Relative;
     for (int r = 0; r < repeat; ++r) {
       t0 = multizoom::wall_seconds();
+      const double c0 = cpu_seconds();
       gravity::compute_self_gravity(tree, p, prev);
       times.push_back(multizoom::wall_seconds() - t0);
+      cpus.push_back((cpu_seconds() - c0) / threads);
     }
     errors(ea);
     const double tmed = bench::quantile(times, 0.5);
-    std::printf("| %s | %.3f%% | %.3f%% | %.3f | %.3f%% | %.3f%% | %.2f%% | %.3f | %.3g | %.0f | %.0f | %llu |\n",
+    std::printf("| %s | %.3f%% | %.3f%% | %.3f | %.3f%% | %.3f%% | %.2f%% | %.3f | %.3f | %.3g | %.0f | %.0f | %llu |\n",
                 st.name.c_str(), 100 * first_med, 100 * first_99, first_s,
                 100 * bench::quantile(ea, 0.5), 100 * bench::quantile(ea, 0.99),
-                100 * bench::quantile(ea, 1.0), tmed, static_cast<double>(n) / tmed,
+                100 * bench::quantile(ea, 1.0), tmed, bench::quantile(cpus, 0.5),
+                static_cast<double>(n) / tmed,
                 static_cast<double>(tree.stats().cell_interactions) / static_cast<double>(n),
                 static_cast<double>(tree.stats().particle_interactions) / static_cast<double>(n),
                 static_cast<unsigned long long>(tree.stats().groups));
