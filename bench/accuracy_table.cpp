@@ -11,6 +11,7 @@
 // CPU time is the per-core cost, much less sensitive to other load than the wall time.
 //
 // Usage: accuracy_table [N]       (N of the Hernquist sphere, default 100000)
+//   LAMBS_ONLY=1 skips the Hernquist sphere; EWALD_TABLE overrides gravity.ewald_table (64).
 #include <hdf5.h>
 #include <omp.h>
 #include <time.h>
@@ -92,7 +93,7 @@ int main(int argc, char** argv) {
   const double thetas[] = {0.5, 0.7, 0.8, 1.0};
 
   // ---- Hernquist sphere ----
-  {
+  if (env_int("LAMBS_ONLY", 0) == 0) {
     Particles p = bench::hernquist(n);
     const auto sub = bench::random_subset(n, 2000, 31);
     std::vector<double> tx, ty, tz, rax(sub.size()), ray(sub.size()), raz(sub.size()),
@@ -157,10 +158,11 @@ int main(int argc, char** argv) {
     gravity::Params gp;
     gp.softening = 0.0;
     gp.box = periodic ? 1.0 : 0.0;
+    gp.ewald_table = env_int("EWALD_TABLE", gp.ewald_table);
     std::printf("\nlambs30k (%zu particles), %s, eps = 0, reference: %s (all particles); %d "
-                "thread(s), best of %d\n\n",
+                "thread(s), best of %d%s\n\n",
                 p.size(), periodic ? "periodic unit box (Ewald)" : "isolated", dset.c_str(), threads,
-                repeat);
+                repeat, periodic ? (", ewald_table " + std::to_string(gp.ewald_table)).c_str() : "");
     std::printf("| theta | multipoles | acc. error median | RMS | 99th pct | max | node int./part. | "
                 "particle int./part. | time (s) | CPU time (s) |\n|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (bool quad : {true, false}) {

@@ -1,13 +1,14 @@
 // Peak memory of one tree force computation, in bytes per particle.
 //
-// Measured: the particle set is made first (multizoom::Particles: 12 doubles, an id and a type per
-// particle, not counted), the resident set size is read (VmRSS), the peak counter is reset
+// Measured: the particle set is made first (multizoom::Particles, not counted), the resident set
+// size is read (VmRSS), the peak counter is reset
 // (echo 5 > /proc/self/clear_refs), one full self-gravity computation runs, and the new peak (VmHWM)
 // gives the growth: (VmHWM - VmRSS before) / N, the extra memory the solver needs at its peak
 // (sorted copies, keys, nodes, radix-sort buffers, build buffers, groups, per-thread lists).
 // Large blocks are kept out of malloc's heap (fixed mmap threshold) so that freed memory is returned
 // and measured again. Also printed: the sizes of the Octree's arrays (what persists through the
-// walk), from a separate build with the same input.
+// walk; the walk adds a packed copy of the node data, see bench/README.md), from a separate build
+// with the same input.
 //
 // Usage: tree_memory [hernquist|box] [N]      (default: hernquist 1000000); THREADS (default 1)
 #include <malloc.h>
@@ -71,10 +72,9 @@ int main(int argc, char** argv) {
   std::printf("%s N = %zu, %d thread(s): RSS before %.1f MiB, peak during the computation %.1f MiB%s\n",
               kind.c_str(), n, omp_get_max_threads(), before / 1024.0, peak / 1024.0,
               reset ? "" : " (peak counter not reset: includes the set-up)");
-  std::printf("peak growth: %.1f bytes per particle (the particle arrays themselves: %zu bytes per "
-              "particle)\n",
-              static_cast<double>(peak - before) * 1024.0 / nd,
-              12 * sizeof(double) + sizeof(std::uint64_t) + sizeof(std::uint8_t));
+  std::printf("peak growth: %.1f bytes per particle (the resident set before it, particle set and "
+              "program: %.1f bytes per particle)\n",
+              static_cast<double>(peak - before) * 1024.0 / nd, static_cast<double>(before) * 1024.0 / nd);
   const auto& st = solver.stats();
   std::printf("nodes: %llu (%.3f per particle), groups: %llu\n",
               static_cast<unsigned long long>(st.nodes), static_cast<double>(st.nodes) / nd,
