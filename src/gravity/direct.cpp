@@ -1,5 +1,6 @@
 #include "multizoom/gravity/direct.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "multizoom/gravity/tree.hpp"
@@ -62,7 +63,8 @@ DirectSummation::DirectSummation(const Params& p)
       eps2_(p.softening * p.softening),
       hinv_(p.spline && p.softening > 0 ? 1.0 / (kSplineFactor * p.softening) : 0.0),
       box_(p.box) {
-  if (box_ > 0) ewald_ = std::make_shared<EwaldTable>(p.ewald_table);
+  // The reference keeps the finest table whatever the tree uses (accuracy over speed).
+  if (box_ > 0) ewald_ = std::make_shared<EwaldTable>(std::max(p.ewald_table, 64));
 }
 
 void DirectSummation::compute_periodic(const Sources& s, const Targets& t) const {

@@ -44,7 +44,7 @@ config::Section schema() {
                        "quadrupole moments in the tree expansion (else monopole only)"));
   s.keys.push_back(key("leaf_size", Kind::Int, "8", "most particles in a tree leaf", 1, 256));
   s.keys.push_back(key("group_size", Kind::Int, "64", "most targets sharing one tree walk", 1, 4096));
-  s.keys.push_back(key("ewald_table", Kind::Int, "64",
+  s.keys.push_back(key("ewald_table", Kind::Int, "32",
                        "Ewald correction table intervals per axis on [0, L/2]", 8, 256));
   s.keys.push_back(key("ewald_cut", Kind::Double, "0.125",
                        "periodic tree: Ewald correction summed over nodes of side <= ewald_cut L",

@@ -1,5 +1,7 @@
 #include "multizoom/gravity/tree.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -82,7 +84,6 @@ struct TargetBuffer {
 // What the walk reads of a node, packed in one cache line (the Octree's arrays are separate).
 struct alignas(64) WalkNode {
   double cx, cy, cz;       // centre of mass
-  double ms2;              // mass * side^2 (relative criterion)
   double safe2;            // (sqrt(3) side / 2 + delta)^2: closer groups must open the node
   double open2;            // (side / theta)^2 (geometric criterion)
   float side;              // cell side
@@ -91,6 +92,8 @@ struct alignas(64) WalkNode {
   std::uint32_t begin, end;
   std::uint8_t n_child;
 };
+
+static_assert(sizeof(WalkNode) == 64, "a walk node must fill exactly one cache line");
 
 std::vector<WalkNode> walk_nodes(const Octree& t, double theta) {
   const std::size_t n = t.n_nodes();
@@ -101,7 +104,7 @@ std::vector<WalkNode> walk_nodes(const Octree& t, double theta) {
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
     const double side = 2.0 * t.half[i];
     const double safe = sqrt3 * t.half[i] + t.delta[i];
-    w[i] = {t.cx[i], t.cy[i], t.cz[i], t.mass[i] * side * side, safe * safe,
+    w[i] = {t.cx[i], t.cy[i], t.cz[i], safe * safe,
             side * side / (theta * theta), static_cast<float>(side), static_cast<float>(t.mass[i]),
             t.first_child[i], t.begin[i], t.end[i], t.n_child[i]};
   }
@@ -161,7 +164,9 @@ void walk_group(const WalkSetup& w, const Group& g, double amin, kernel::Lists& 
       const double ey = std::max(0.0, std::abs(dy) - g.hy);
       const double ez = std::max(0.0, std::abs(dz) - g.hz);
       const double d2 = ex * ex + ey * ey + ez * ez;
-      if (d2 > nd.safe2) accept = geometric ? d2 > nd.open2 : nd.ms2 <= tol * d2 * d2;
+      if (d2 > nd.safe2)
+        accept = geometric ? d2 > nd.open2
+                           : static_cast<double>(nd.mass) * nd.side * nd.side <= tol * d2 * d2;
     }
     if (accept) {
       lists.add_cell(static_cast<float>(dx), static_cast<float>(dy), static_cast<float>(dz),
@@ -342,11 +347,12 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
   // The relative criterion needs previous accelerations: without them, a geometric pass first.
   const bool first_pass = p_.opening == Opening::Relative && !t.previous_valid;
   std::uint64_t n_cell = 0, n_part = 0;
+  double t_ewald = 0;  // summed over threads
   const std::ptrdiff_t ng = static_cast<std::ptrdiff_t>(groups.size());
   for (int pass = first_pass ? 0 : 1; pass < 2; ++pass) {
     WalkSetup wp = w;
     if (pass == 0) wp.opening = Opening::Geometric;
-#pragma omp parallel reduction(+ : n_cell, n_part) if (ng > 4)
+#pragma omp parallel reduction(+ : n_cell, n_part, t_ewald) if (ng > 4)
     {
       kernel::Lists lists;
       std::vector<StackEntry> stack;
@@ -386,12 +392,17 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
         }
         n_cell += static_cast<std::uint64_t>(g.end - g.begin) * lists.n_cells();
         n_part += static_cast<std::uint64_t>(g.end - g.begin) * lists.n_particles();
-        if (periodic) ewald_group(*ewald_, cut, g, p_.box, p_.G, *tgt, t);
+        if (periodic) {
+          const double te = wall_seconds();
+          ewald_group(*ewald_, cut, g, p_.box, p_.G, *tgt, t);
+          t_ewald += wall_seconds() - te;
+        }
       }
     }
   }
   const double t2 = wall_seconds();
   stats_.walk_s = t2 - t1;
+  stats_.ewald_s = t_ewald / std::max(1, omp_get_max_threads());
   stats_.cell_interactions = n_cell;
   stats_.particle_interactions = n_part;
 }

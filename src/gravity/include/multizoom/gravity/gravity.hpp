@@ -34,7 +34,7 @@ struct Params {
   int leaf_size = 8;           ///< most particles in a tree leaf
   int group_size = 64;         ///< most targets sharing one tree walk
   double box = 0.0;            ///< periodic cube side (0: isolated); set from the `box` section
-  int ewald_table = 64;        ///< Ewald correction table intervals per axis on [0, L/2]
+  int ewald_table = 32;        ///< Ewald correction table intervals per axis on [0, L/2]
   double ewald_cut = 0.125;    ///< correction summed over nodes of side <= ewald_cut * L
 };
 
