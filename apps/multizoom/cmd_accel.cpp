@@ -56,6 +56,7 @@ Action add_accel(CLI::App& app) {
                                      o->snapshot, box[0], box[1], box[2]));
       io::check_inside_box(snap.particles, box, o->snapshot);
       gp.box = box[0];
+      snap.info.box = box;  // the box actually used is the one recorded
     }
     if (o->direct) gp.method = "direct";
     auto solver = gravity::make_solver(gp);
@@ -68,7 +69,8 @@ Action add_accel(CLI::App& app) {
     w.box = snap.info.box;
     w.units = units;
     w.numbers = {{"Softening", gp.softening}};
-    w.strings = {{"GravitySolver", solver->name()}, {"SofteningKernel", "plummer"}};
+    w.strings = {{"GravitySolver", solver->name()},
+                 {"SofteningKernel", gp.spline ? "spline" : "plummer"}};
     io::write_accelerations(o->output, snap.particles, w);
     const double n = static_cast<double>(snap.particles.size());
     std::fprintf(stderr, "accel: %zu particles by %s%s in %.3f s (%.3g particles/s)\n",

@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include "multizoom/core/error.hpp"
 
 namespace multizoom::h5 {
@@ -208,7 +211,16 @@ void write_u8(hid_t loc, const std::string& name, const std::uint8_t* data, hsiz
 
 void commit(Handle& file, const std::string& tmp, const std::string& final_path) {
   if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) throw RunError(fmt::format("{}: flush failed", tmp));
-  file.reset();
+  const hid_t id = file.get();
+  file.release();
+  if (H5Fclose(id) < 0) throw RunError(fmt::format("{}: closing the file failed", tmp));
+  // The data must be on disk before the name says the file is complete.
+  const int fd = ::open(tmp.c_str(), O_RDONLY);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    if (fd >= 0) ::close(fd);
+    throw RunError(fmt::format("{}: fsync failed", tmp));
+  }
+  ::close(fd);
   std::error_code ec;
   std::filesystem::rename(tmp, final_path, ec);
   if (ec)

@@ -29,6 +29,8 @@ class Handle {
   ~Handle() { reset(); }
   hid_t get() const { return id_; }
   bool valid() const { return id_ >= 0; }
+  // Gives up ownership without closing (the caller closes and checks the result).
+  void release() { id_ = -1; }
   void reset() {
     if (id_ >= 0 && closer_) closer_(id_);
     id_ = -1;

@@ -54,7 +54,9 @@ herr_t visit_obj(hid_t root, const char* name, const H5O_info_t* info, void* dat
     const int rank = H5Sget_simple_extent_ndims(space.get());
     std::vector<hsize_t> dims(rank > 0 ? rank : 0);
     if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
-    const char* kind = H5Tget_class(type.get()) == H5T_FLOAT ? "float" : "int";
+    const char* kind = H5Tget_class(type.get()) == H5T_FLOAT      ? "float"
+                       : H5Tget_sign(type.get()) == H5T_SGN_NONE ? "uint"
+                                                                  : "int";
     w->out += fmt::format("  /{}  ({}) {}{}\n", name, fmt::join(dims, " x "), kind,
                           8 * H5Tget_size(type.get()));
   }

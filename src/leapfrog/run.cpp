@@ -35,6 +35,18 @@ Particles load_initial_conditions(const RunConfig& c, std::array<double, 3>& box
   }
   if (snap.particles.size() == 0)
     throw InputError(fmt::format("{}: the file holds no particles", c.ics_file.string()));
+  if (snap.info.has_units) {
+    const Units& f = snap.info.units;
+    const Units& r = c.units;
+    auto differ = [](double a, double b) { return std::abs(a / b - 1.0) > 1e-6; };
+    if (f.physical && r.physical &&
+        (differ(f.length_in_cm, r.length_in_cm) || differ(f.mass_in_g, r.mass_in_g) ||
+         differ(f.velocity_in_cm_per_s, r.velocity_in_cm_per_s)))
+      std::fprintf(stderr,
+                   "warning: %s records units (%s) that differ from the run's (%s); values are "
+                   "used as they are, without conversion\n",
+                   c.ics_file.c_str(), f.describe().c_str(), r.describe().c_str());
+  }
   return std::move(snap.particles);
 }
 
@@ -98,7 +110,8 @@ io::WriteInfo write_info(const Context& ctx, double time) {
                {"TimeStep", ctx.c.dt},
                {"PeriodicBoundariesOn", ctx.c.periodic ? 1.0 : 0.0},
                {"SelfGravityOn", ctx.c.gravity.enabled ? 1.0 : 0.0}};
-  w.strings = {{"SofteningKernel", "plummer"}, {"GravitySolver", ctx.solver->name()}};
+  w.strings = {{"SofteningKernel", ctx.c.gravity.spline ? "spline" : "plummer"},
+               {"GravitySolver", ctx.solver->name()}};
   return w;
 }
 
@@ -174,6 +187,16 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
   state.threads = threads;
 
   TimeGrid grid{c.t_begin, c.dt, c.t_end, c.out_times};
+  {
+    std::size_t later = 0;
+    for (double t : c.out_times)
+      if (t > c.t_end + grid.tol()) ++later;
+    if (later > 0)
+      std::fprintf(stderr,
+                   "note: %zu output time(s) after time.end = %g are not written by this run (a "
+                   "restart with a later time.end writes them)\n",
+                   later, c.t_end);
+  }
   std::fprintf(stderr, "multizoom run: %zu particles, %s gravity (%s), %d threads, t = %g -> %g, dt = %g%s\n",
                p.size(), ctx.solver->name().c_str(), c.units.describe().c_str(), threads, state.time,
                c.t_end, c.dt, restarted ? " (restarted)" : "");

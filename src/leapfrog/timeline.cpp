@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -28,14 +29,25 @@ Timeline::Timeline(const std::filesystem::path& file, long long restart_step) {
         continue;  // header
       }
       if (line.empty()) continue;
-      const long long step = std::stoll(line.substr(0, line.find(',')));
+      char* end = nullptr;
+      const long long step = std::strtoll(line.c_str(), &end, 10);
+      if (end == line.c_str() || *end != ',') continue;  // not a data row: dropped
       if (step <= restart_step) kept.push_back(line);
     }
   }
-  f_ = std::fopen(file.c_str(), "w");
-  if (!f_) throw RunError(fmt::format("{}: cannot write", file.string()));
-  std::fputs(kHeader, f_);
-  for (const auto& l : kept) std::fprintf(f_, "%s\n", l.c_str());
+  // Header and kept rows go to a temporary file renamed over the old one, so a crash here never
+  // loses the history; the run then appends.
+  const std::string tmp = file.string() + ".tmp";
+  std::FILE* t = std::fopen(tmp.c_str(), "w");
+  if (!t) throw RunError(fmt::format("{}: cannot write", tmp));
+  std::fputs(kHeader, t);
+  for (const auto& l : kept) std::fprintf(t, "%s\n", l.c_str());
+  if (std::fclose(t) != 0) throw RunError(fmt::format("{}: write failed", tmp));
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) throw RunError(fmt::format("{}: cannot rename to {}: {}", tmp, file.string(), ec.message()));
+  f_ = std::fopen(file.c_str(), "a");
+  if (!f_) throw RunError(fmt::format("{}: cannot append", file.string()));
 }
 
 Timeline::~Timeline() {

@@ -13,7 +13,7 @@ namespace multizoom::ics {
 struct PlummerParams {
   std::uint64_t n = 1024;       ///< particle count
   double mass = 1.0;            ///< total mass M
-  double scale_radius = 0.0;    ///< Plummer scale a (3 pi / 16 gives E = -G M^2 / 4 r_v with r_v=1)
+  double scale_radius = 0.5890486225480862;  ///< Plummer scale a (3 pi / 16: Henon units)
   double truncation = 20.0;     ///< particles sampled only inside truncation * a
   double G = 1.0;               ///< Newton's constant
   std::uint64_t seed = 1;       ///< random seed
