@@ -1,0 +1,3 @@
+add_library(multizoom_sph kernel.cpp)
+target_include_directories(multizoom_sph PUBLIC include)
+target_link_libraries(multizoom_sph PRIVATE multizoom_warnings)
