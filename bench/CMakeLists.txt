@@ -7,7 +7,7 @@ target_link_libraries(bench_gravity PRIVATE multizoom_gravity multizoom_ics mult
                       benchmark::benchmark multizoom_warnings)
 
 # Tree gravity (bench/README.md). bench_tree and tree_memory use the private headers of
-# src/gravity (kernels.hpp, octree.hpp); the library holds their code.
+# src/gravity (kernels.hpp); the library holds their code. tree_memory uses src/octree.
 set(MULTIZOOM_BENCH_DATA ${CMAKE_SOURCE_DIR}/../shared/data CACHE PATH
     "Reference data for the tree benchmarks (shared/data); tests/data of the repository first")
 foreach(b bench_tree accuracy_table gadget_box_compare tree_memory)
@@ -19,7 +19,7 @@ foreach(b bench_tree accuracy_table gadget_box_compare tree_memory)
 endforeach()
 target_link_libraries(bench_tree PRIVATE benchmark::benchmark)
 target_include_directories(bench_tree PRIVATE ${CMAKE_SOURCE_DIR}/src/gravity)
-target_include_directories(tree_memory PRIVATE ${CMAKE_SOURCE_DIR}/src/gravity)
+target_link_libraries(tree_memory PRIVATE multizoom_octree)
 target_include_directories(accuracy_table PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(accuracy_table PRIVATE ${HDF5_C_LIBRARIES})
 target_compile_definitions(accuracy_table PRIVATE ${HDF5_DEFINITIONS})

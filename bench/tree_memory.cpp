@@ -20,7 +20,7 @@
 #include <string>
 
 #include "multizoom/gravity/tree.hpp"
-#include "octree.hpp"
+#include "multizoom/octree/octree.hpp"
 #include "tree_common.hpp"
 
 namespace gravity = multizoom::gravity;
@@ -81,12 +81,12 @@ int main(int argc, char** argv) {
               static_cast<unsigned long long>(st.groups));
 
   // The Octree's arrays (capacities), from a separate build of the same sources.
-  gravity::Octree t;
+  multizoom::Octree t;
   std::array<double, 3> lo{};
   double size = 1.0;
-  if (!box) gravity::bounding_cube(p.x.data(), p.y.data(), p.z.data(), n, lo, size);
-  gravity::Sources s{p.x.data(), p.y.data(), p.z.data(), p.mass.data(), n};
-  gravity::build_octree(t, s, lo, size, gp.leaf_size);
+  if (!box) multizoom::bounding_cube(p.x.data(), p.y.data(), p.z.data(), n, lo, size);
+  multizoom::build_octree(t, p.x.data(), p.y.data(), p.z.data(), p.mass.data(), n, lo, size,
+                          gp.leaf_size);
   const double part = bytes(t.x) + bytes(t.y) + bytes(t.z) + bytes(t.m) + bytes(t.index) + bytes(t.key);
   const double node = bytes(t.cx) + bytes(t.cy) + bytes(t.cz) + bytes(t.mass) + bytes(t.gx) +
                       bytes(t.gy) + bytes(t.gz) + bytes(t.half) + bytes(t.delta) + bytes(t.quad) +

@@ -9,7 +9,7 @@
 #include "kernels.hpp"
 #include "multizoom/core/parallel.hpp"
 #include "multizoom/core/timers.hpp"
-#include "octree.hpp"
+#include "multizoom/octree/octree.hpp"
 
 namespace multizoom::gravity {
 
@@ -285,7 +285,7 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
   } else {
     bounding_cube(s.x, s.y, s.z, s.n, lo, size);
   }
-  if (s.n > 0) build_octree(src, s, lo, size, p_.leaf_size);
+  if (s.n > 0) build_octree(src, s.x, s.y, s.z, s.m, s.n, lo, size, p_.leaf_size);
   // Targets: the source tree itself, or a tree of the target points (unit masses) for grouping.
   Octree tgt_own;
   const Octree* tgt = &src;
@@ -295,7 +295,7 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
     std::array<double, 3> tlo{};
     double tsize = 0;
     bounding_cube(t.x, t.y, t.z, t.n, tlo, tsize);
-    build_octree(tgt_own, ts, tlo, tsize, p_.leaf_size);
+    build_octree(tgt_own, ts.x, ts.y, ts.z, ts.m, ts.n, tlo, tsize, p_.leaf_size);
     tgt = &tgt_own;
   }
   // Groups: subtrees of at most group_size targets; in a periodic box also narrower than

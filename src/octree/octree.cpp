@@ -1,5 +1,5 @@
 #include "multizoom/core/parallel.hpp"
-#include "octree.hpp"
+#include "multizoom/octree/octree.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "multizoom/core/morton.hpp"
 
-namespace multizoom::gravity {
+namespace multizoom {
 
 namespace {
 
@@ -112,8 +112,8 @@ void bounding_cube(const double* x, const double* y, const double* z, std::size_
   lo = {mn[0] - pad, mn[1] - pad, mn[2] - pad};
 }
 
-void build_octree(Octree& t, const Sources& s, std::array<double, 3> lo, double size, int leaf_size) {
-  const std::size_t n = s.n;
+void build_octree(Octree& t, const double* px, const double* py, const double* pz, const double* pm,
+                  std::size_t n, std::array<double, 3> lo, double size, int leaf_size) {
   t.lo = lo;
   t.size = size;
   // Keys and Morton order.
@@ -128,7 +128,7 @@ void build_octree(Octree& t, const Sources& s, std::array<double, 3> lo, double 
   const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static) if (sn > kParallelThreshold)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
-    t.key[i] = morton_encode(cell(s.x[i], lo[0]), cell(s.y[i], lo[1]), cell(s.z[i], lo[2]));
+    t.key[i] = morton_encode(cell(px[i], lo[0]), cell(py[i], lo[1]), cell(pz[i], lo[2]));
     t.index[i] = static_cast<std::uint32_t>(i);
   }
   radix_sort(t.key, t.index);
@@ -139,10 +139,10 @@ void build_octree(Octree& t, const Sources& s, std::array<double, 3> lo, double 
 #pragma omp parallel for schedule(static) if (sn > kParallelThreshold)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
     const std::uint32_t j = t.index[i];
-    t.x[i] = s.x[j];
-    t.y[i] = s.y[j];
-    t.z[i] = s.z[j];
-    t.m[i] = s.m[j];
+    t.x[i] = px[j];
+    t.y[i] = py[j];
+    t.z[i] = pz[j];
+    t.m[i] = pm[j];
   }
 
   // Topology: a serial top part down to ~256 subtrees, then subtrees in parallel, concatenated in
@@ -304,4 +304,4 @@ void build_octree(Octree& t, const Sources& s, std::array<double, 3> lo, double 
     if (top.first_child[i] >= 0) moments(i);
 }
 
-}  // namespace multizoom::gravity
+}  // namespace multizoom

@@ -1,5 +1,6 @@
 #pragma once
-// Private: the octree of the tree solver. Built from Morton-sorted copies of the source positions
+/// The octree shared by tree gravity and the SPH neighbour search. Built from Morton-sorted copies
+/// of the positions
 // (the caller's arrays are never reordered), with per-node mass, centre of mass, geometric cell,
 // offset of the centre of mass from the cell centre, and traceless quadrupole about the centre of
 // mass. The build is deterministic: the same input gives the same nodes in the same order.
@@ -7,10 +8,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "multizoom/gravity/gravity.hpp"
 
-namespace multizoom::gravity {
+namespace multizoom {
 
+/// An octree over a point set (structure of arrays; see the comments on each member).
 struct Octree {
   // Root cube.
   std::array<double, 3> lo{};
@@ -30,17 +31,21 @@ struct Octree {
   std::vector<std::uint8_t> n_child;
   std::vector<std::uint32_t> begin, end;    // particle range in Morton order
 
+  /// Number of nodes.
   std::size_t n_nodes() const { return mass.size(); }
+  /// True when node i has no children.
   bool leaf(std::size_t i) const { return first_child[i] < 0; }
 };
 
-// Builds the tree of `s` in the cube [lo, lo + size)^3 (positions outside are clamped into the
+// Builds the tree of the points in the cube [lo, lo + size)^3 (positions outside are clamped into the
 // edge cells for the key; their true positions are used for the moments), leaves of at most
 // `leaf_size` particles.
-void build_octree(Octree& t, const Sources& s, std::array<double, 3> lo, double size, int leaf_size);
+/// Builds the tree of the n points (x, y, z) with masses m (see above).
+void build_octree(Octree& t, const double* x, const double* y, const double* z, const double* m,
+                  std::size_t n, std::array<double, 3> lo, double size, int leaf_size);
 
-// The smallest cube enclosing the points (slightly enlarged).
+/// The smallest cube enclosing the points (slightly enlarged).
 void bounding_cube(const double* x, const double* y, const double* z, std::size_t n,
                    std::array<double, 3>& lo, double& size);
 
-}  // namespace multizoom::gravity
+}  // namespace multizoom

@@ -1,0 +1,3 @@
+add_library(multizoom_octree octree.cpp)
+target_include_directories(multizoom_octree PUBLIC include)
+target_link_libraries(multizoom_octree PUBLIC multizoom_core PRIVATE multizoom_warnings)
