@@ -1,0 +1,135 @@
+#include "multizoom/sph/density.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+namespace multizoom::sph {
+
+namespace {
+
+// Kernel-weighted neighbour number and its derivative with respect to H, and the density, for a
+// point at (x, y, z) with support H.
+struct Sums {
+  double n = 0, dn = 0, rho = 0;
+  std::size_t count = 0;
+};
+
+Sums sums(const Octree& t, const std::vector<double>& mass_sorted, const Periodicity& per,
+          KernelType k, double x, double y, double z, double H, std::vector<std::uint32_t>& stack) {
+  Sums s;
+  const double c = 4.0 / 3.0 * std::numbers::pi * kernel_sigma(k);  // N = c sum w(q)
+  const double invH = 1.0 / H;
+  double sw = 0, sdw = 0, rho = 0;
+  s.count = for_each_within(t, per, x, y, z, H, stack, [&](std::uint32_t j, double r2) {
+    const double q = std::sqrt(r2) * invH;
+    const double w = kernel_w(k, q);
+    sw += w;
+    sdw += -kernel_dw(k, q) * q;  // dN/dH = c sum (-w'(q)) q / H
+    rho += mass_sorted[j] * w;
+  });
+  s.n = c * sw;
+  s.dn = c * sdw * invH;
+  s.rho = kernel_sigma(k) * invH * invH * invH * rho;
+  return s;
+}
+
+}  // namespace
+
+DensityStats compute_density(Particles& p, const Periodicity& per, const DensityParams& prm) {
+  DensityStats st;
+  // Gas particles only.
+  std::vector<std::size_t> gas;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.type[i] == static_cast<std::uint8_t>(Species::Gas)) gas.push_back(i);
+  if (gas.empty()) return st;
+  std::vector<double> gx(gas.size()), gy(gas.size()), gz(gas.size()), gm(gas.size());
+  for (std::size_t k = 0; k < gas.size(); ++k) {
+    gx[k] = p.x[gas[k]];
+    gy[k] = p.y[gas[k]];
+    gz[k] = p.z[gas[k]];
+    gm[k] = p.mass[gas[k]];
+  }
+  std::array<double, 3> lo{};
+  double size = 0;
+  bounding_cube(gx.data(), gy.data(), gz.data(), gas.size(), lo, size);
+  if (per.box[0] > 0 && per.box[1] > 0 && per.box[2] > 0) {
+    lo = {0, 0, 0};
+    size = std::max({per.box[0], per.box[1], per.box[2]});
+  }
+  Octree t;
+  build_octree(t, gx.data(), gy.data(), gz.data(), gm.data(), gas.size(), lo, size, 16);
+
+  // Starting guess where none is given: the radius holding `neighbours` particles at the mean
+  // density of the tree's root volume.
+  const double volume = per.box[0] > 0 && per.box[1] > 0 && per.box[2] > 0
+                            ? per.box[0] * per.box[1] * per.box[2]
+                            : size * size * size;
+  const double h0 = std::cbrt(3.0 * prm.neighbours * volume /
+                              (4.0 * std::numbers::pi * static_cast<double>(gas.size())));
+  double hmax = INFINITY;
+  for (int a = 0; a < 3; ++a)
+    if (per.box[a] > 0) hmax = std::min(hmax, 0.5 * per.box[a] * (1 - 1e-12));
+
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(gas.size());
+  int max_it = 0;
+  std::size_t bad = 0;
+  double count_sum = 0;
+#pragma omp parallel reduction(max : max_it) reduction(+ : bad, count_sum)
+  {
+    std::vector<std::uint32_t> stack;
+#pragma omp for schedule(dynamic, 64)
+    for (std::ptrdiff_t k = 0; k < n; ++k) {
+      const std::size_t i = gas[static_cast<std::size_t>(k)];
+      const double target = prm.neighbours;
+      double H = p.hsml[i] > 0 ? std::min(p.hsml[i], hmax) : std::min(h0, hmax);
+      double lo_h = 0, hi_h = hmax;  // bracket of the root of N(H) = target
+      Sums s;
+      int it = 0;
+      bool ok = false;
+      for (; it < prm.max_iterations; ++it) {
+        s = sums(t, t.m, per, prm.kernel, p.x[i], p.y[i], p.z[i], H, stack);
+        const double err = s.n / target - 1.0;
+        if (std::abs(err) <= prm.tolerance) {
+          ok = true;
+          break;
+        }
+        if (err < 0) lo_h = std::max(lo_h, H);
+        else hi_h = std::min(hi_h, H);
+        // Newton step, kept inside the bracket (bisection, or growth by 2 while unbounded).
+        double next = s.dn > 0 ? H - (s.n - target) / s.dn : (err < 0 ? 2 * H : 0.5 * H);
+        const double top = std::isfinite(hi_h) ? hi_h : 4 * H;
+        if (!(next > lo_h && next < top)) next = std::isfinite(hi_h) ? 0.5 * (lo_h + hi_h) : 2 * H;
+        if (next == H) break;
+        H = next;
+      }
+      if (!ok) {
+        ++bad;
+        s = sums(t, t.m, per, prm.kernel, p.x[i], p.y[i], p.z[i], H, stack);
+      }
+      max_it = std::max(max_it, it + 1);
+      p.hsml[i] = H;
+      p.rho[i] = s.rho;
+      count_sum += static_cast<double>(s.count);
+    }
+  }
+  st.max_iterations_used = max_it;
+  st.not_converged = bad;
+  st.mean_neighbours = count_sum / static_cast<double>(gas.size());
+  return st;
+}
+
+double brute_density(const Particles& p, const Periodicity& per, KernelType k, std::size_t i,
+                     double H) {
+  double rho = 0;
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    if (p.type[j] != static_cast<std::uint8_t>(Species::Gas)) continue;
+    const double dx = per.wrap(p.x[j] - p.x[i], 0), dy = per.wrap(p.y[j] - p.y[i], 1),
+                 dz = per.wrap(p.z[j] - p.z[i], 2);
+    rho += p.mass[j] * kernel_W(k, std::sqrt(dx * dx + dy * dy + dz * dz), H);
+  }
+  return rho;
+}
+
+}  // namespace multizoom::sph

@@ -1,0 +1,41 @@
+#pragma once
+/// SPH densities and smoothing lengths: for every gas particle the support radius H is adapted so
+/// that the kernel-weighted neighbour number N(H) = (4 pi / 3) H^3 sum_j W(r_ij, H) (self
+/// included) equals the target (default 25, the paper's), by a bracketed Newton-bisection that
+/// always terminates; then rho_i = sum_j m_j W(r_ij, H_i). Neighbours come from an octree range
+/// query with minimum images in periodic boxes (which need not be cubes).
+#include <array>
+#include <cstddef>
+
+#include "multizoom/core/particles.hpp"
+#include "multizoom/octree/neighbours.hpp"
+#include "multizoom/sph/kernel.hpp"
+
+namespace multizoom::sph {
+
+/// Parameters of the density loop.
+struct DensityParams {
+  KernelType kernel = KernelType::CubicSpline;  ///< smoothing kernel
+  double neighbours = 25.0;                     ///< target kernel-weighted neighbour number
+  double tolerance = 1e-4;                      ///< |N(H) / target - 1| accepted
+  int max_iterations = 60;                      ///< bound on the iterations per particle
+};
+
+/// What the density loop did.
+struct DensityStats {
+  int max_iterations_used = 0;     ///< most iterations any particle needed
+  std::size_t not_converged = 0;   ///< particles left at max_iterations (H of the last bracket)
+  double mean_neighbours = 0;      ///< mean number of neighbours inside H (unweighted count)
+};
+
+/// Computes p.hsml (support radius H) and p.rho for every gas particle (type 0), summing over all
+/// gas particles. H on entry is the starting guess where positive. `per` gives the periodic sides
+/// (H must stay below half of each periodic side). OpenMP over particles; the result does not
+/// depend on the thread count.
+DensityStats compute_density(Particles& p, const Periodicity& per, const DensityParams& prm);
+
+/// Brute-force reference: rho at particle i for a given H (all pairs, minimum images).
+double brute_density(const Particles& p, const Periodicity& per, KernelType k, std::size_t i,
+                     double H);
+
+}  // namespace multizoom::sph
