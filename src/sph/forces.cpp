@@ -1,0 +1,118 @@
+#include "multizoom/sph/forces.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace multizoom::sph {
+
+void compute_forces(const Particles& p, const Periodicity& per, const ForceParams& prm,
+                    std::vector<double>& hax, std::vector<double>& hay, std::vector<double>& haz,
+                    std::vector<double>& dudt) {
+  const std::size_t n_all = p.size();
+  for (auto* v : {&hax, &hay, &haz, &dudt}) v->assign(n_all, 0.0);
+  std::vector<std::size_t> gas;
+  for (std::size_t i = 0; i < n_all; ++i)
+    if (p.type[i] == static_cast<std::uint8_t>(Species::Gas)) gas.push_back(i);
+  if (gas.empty()) return;
+  const std::size_t n = gas.size();
+  std::vector<double> x(n), y(n), z(n), m(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    x[k] = p.x[gas[k]];
+    y[k] = p.y[gas[k]];
+    z[k] = p.z[gas[k]];
+    m[k] = p.mass[gas[k]];
+  }
+  std::array<double, 3> lo{};
+  double size = 0;
+  bounding_cube(x.data(), y.data(), z.data(), n, lo, size);
+  if (per.box[0] > 0 && per.box[1] > 0 && per.box[2] > 0) {
+    lo = {0, 0, 0};
+    size = std::max({per.box[0], per.box[1], per.box[2]});
+  }
+  Octree t;
+  build_octree(t, x.data(), y.data(), z.data(), m.data(), n, lo, size, 16);
+  // Per-particle state in tree order, and the largest H below each node (children after parents,
+  // so a reverse sweep fills it bottom-up).
+  std::vector<double> H(n), rho(n), P(n), c(n), vx(n), vy(n), vz(n), pr(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t i = gas[t.index[j]];
+    H[j] = p.hsml[i];
+    rho[j] = p.rho[i];
+    P[j] = (prm.gamma - 1.0) * p.rho[i] * p.u[i];
+    c[j] = std::sqrt(prm.gamma * P[j] / p.rho[i]);
+    pr[j] = P[j] / (p.rho[i] * p.rho[i]);
+    vx[j] = p.vx[i];
+    vy[j] = p.vy[i];
+    vz[j] = p.vz[i];
+  }
+  std::vector<double> hmax(t.n_nodes(), 0.0);
+  for (std::size_t i = t.n_nodes(); i-- > 0;) {
+    if (t.leaf(i)) {
+      for (std::uint32_t j = t.begin[i]; j < t.end[i]; ++j) hmax[i] = std::max(hmax[i], H[j]);
+    } else {
+      const std::size_t f = static_cast<std::size_t>(t.first_child[i]);
+      for (std::size_t k = f; k < f + t.n_child[i]; ++k) hmax[i] = std::max(hmax[i], hmax[k]);
+    }
+  }
+  const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel
+  {
+    std::vector<std::uint32_t> stack;
+#pragma omp for schedule(dynamic, 64)
+    for (std::ptrdiff_t ii = 0; ii < sn; ++ii) {
+      const std::size_t a = static_cast<std::size_t>(ii);
+      double ax = 0, ay = 0, az = 0, du = 0;
+      stack.clear();
+      stack.push_back(0);
+      while (!stack.empty()) {
+        const std::uint32_t node = stack.back();
+        stack.pop_back();
+        // A pair interacts when r < (H_a + H_b) / 2 <= (H_a + hmax) / 2.
+        const double reach = 0.5 * (H[a] + hmax[node]);
+        const double ex = std::max(0.0, std::abs(per.wrap(t.x[a] - t.gx[node], 0)) - t.half[node]);
+        const double ey = std::max(0.0, std::abs(per.wrap(t.y[a] - t.gy[node], 1)) - t.half[node]);
+        const double ez = std::max(0.0, std::abs(per.wrap(t.z[a] - t.gz[node], 2)) - t.half[node]);
+        if (ex * ex + ey * ey + ez * ez >= reach * reach) continue;
+        if (!t.leaf(node)) {
+          const std::uint32_t f = static_cast<std::uint32_t>(t.first_child[node]);
+          for (std::uint32_t k = f + t.n_child[node]; k-- > f;) stack.push_back(k);
+          continue;
+        }
+        for (std::uint32_t b = t.begin[node]; b < t.end[node]; ++b) {
+          if (b == a) continue;
+          const double dx = per.wrap(t.x[a] - t.x[b], 0), dy = per.wrap(t.y[a] - t.y[b], 1),
+                       dz = per.wrap(t.z[a] - t.z[b], 2);
+          const double r2 = dx * dx + dy * dy + dz * dz;
+          const double Hab = 0.5 * (H[a] + H[b]);
+          if (r2 >= Hab * Hab || r2 == 0.0) continue;
+          const double r = std::sqrt(r2);
+          const double dvx = vx[a] - vx[b], dvy = vy[a] - vy[b], dvz = vz[a] - vz[b];
+          const double vr = dvx * dx + dvy * dy + dvz * dz;
+          double visc = 0;
+          if (vr < 0) {
+            const double h = 0.5 * Hab;
+            const double mu = h * vr / (r2 + 0.01 * h * h);
+            const double cab = 0.5 * (c[a] + c[b]);
+            const double rhoab = 0.5 * (rho[a] + rho[b]);
+            visc = (-prm.alpha * cab * mu + prm.beta * mu * mu) / rhoab;
+          }
+          // grad_a W = dW/dr r_ab / r.
+          const double g = kernel_dWdr(prm.kernel, r, Hab) / r;
+          const double f = t.m[b] * (pr[a] + pr[b] + visc) * g;
+          ax -= f * dx;
+          ay -= f * dy;
+          az -= f * dz;
+          du += 0.5 * f * vr;
+        }
+      }
+      const std::size_t i = gas[t.index[a]];
+      hax[i] = ax;
+      hay[i] = ay;
+      haz[i] = az;
+      dudt[i] = du;
+    }
+  }
+}
+
+}  // namespace multizoom::sph

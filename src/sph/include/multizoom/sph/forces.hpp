@@ -1,0 +1,32 @@
+#pragma once
+/// SPH accelerations and internal-energy rates in the paper's form (Hernquist & Katz 1989;
+/// Monaghan 1992): for gas pairs closer than H_ij = (H_i + H_j) / 2 (arithmetic mean),
+///   dv_i/dt = - sum_j m_j (P_i / rho_i^2 + P_j / rho_j^2 + Pi_ij) grad_i W(r_ij, H_ij)
+///   du_i/dt = 1/2 sum_j m_j (P_i / rho_i^2 + P_j / rho_j^2 + Pi_ij) v_ij . grad_i W(r_ij, H_ij)
+/// with P = (gamma - 1) rho u, c = sqrt(gamma P / rho), and Monaghan's viscosity for approaching
+/// pairs (v_ij . r_ij < 0): Pi_ij = (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij,
+/// mu_ij = h_ij v_ij . r_ij / (r_ij^2 + 0.01 h_ij^2), h_ij = H_ij / 2 (Monaghan's h of the M4 kernel),
+/// c_ij and rho_ij arithmetic means. Pair terms are exactly antisymmetric, so total momentum is
+/// conserved to rounding and the total energy rate sum m (v . a + du/dt) vanishes.
+#include "multizoom/core/particles.hpp"
+#include "multizoom/octree/neighbours.hpp"
+#include "multizoom/sph/kernel.hpp"
+
+namespace multizoom::sph {
+
+/// Parameters of the force loop.
+struct ForceParams {
+  KernelType kernel = KernelType::CubicSpline;  ///< smoothing kernel (as for the densities)
+  double gamma = 5.0 / 3.0;                     ///< adiabatic index
+  double alpha = 1.0;                           ///< viscosity alpha (paper: 1)
+  double beta = 2.0;                            ///< viscosity beta (paper: 2)
+};
+
+/// Hydrodynamic accelerations (written to hax, hay, haz) and du/dt (dudt) of every gas particle,
+/// from p.rho and p.hsml of the density loop. Arrays are indexed like p and sized p.size(); other
+/// species get zeros. OpenMP over particles; independent of the thread count.
+void compute_forces(const Particles& p, const Periodicity& per, const ForceParams& prm,
+                    std::vector<double>& hax, std::vector<double>& hay, std::vector<double>& haz,
+                    std::vector<double>& dudt);
+
+}  // namespace multizoom::sph
