@@ -21,7 +21,7 @@ void Particles::push_back(std::uint8_t t, std::uint64_t ident, double m, std::ar
   vx.push_back(vel[0]);
   vy.push_back(vel[1]);
   vz.push_back(vel[2]);
-  for (auto* v : {&ax, &ay, &az, &pot, &u, &rho, &hsml}) v->push_back(0.0);
+  for (auto* v : {&ax, &ay, &az, &pot, &u, &rho, &hsml, &hax, &hay, &haz, &dudt}) v->push_back(0.0);
   mass.push_back(m);
   id.push_back(ident);
   type.push_back(t);

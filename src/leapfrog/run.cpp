@@ -59,24 +59,71 @@ struct Context {
   std::unique_ptr<gravity::Solver> solver;
   PhaseTimers timers;
   bool have_forces = false;  // accelerations from a previous computation are in the particles
+  bool hydro = false;        // SPH on: hydro.enabled and gas particles present
+  std::size_t hydro_unconverged = 0;  // smoothing lengths left at max_iterations, all steps
 };
 
-void compute_forces(Context& ctx, Particles& p) {
-  ScopedPhase t(ctx.timers, "gravity");
-  if (ctx.c.gravity.enabled)
-    gravity::compute_self_gravity(*ctx.solver, p, ctx.have_forces);
-  else
-    gravity::clear_gravity(p);
+bool has_gas(const Particles& p) {
+  for (auto t : p.type)
+    if (t == static_cast<std::uint8_t>(Species::Gas)) return true;
+  return false;
+}
+
+// Gravity, then SPH (densities, forces, du/dt) on the gas. `h_pred` > 0: the velocities and
+// energies are at the half step and SPH sees them predicted to the full step (v + h/2 a,
+// u + h/2 du/dt with the previous rates), as the viscosity needs synchronous velocities.
+void compute_forces(Context& ctx, Particles& p, double h_pred = 0.0) {
+  {
+    ScopedPhase t(ctx.timers, "gravity");
+    if (ctx.c.gravity.enabled)
+      gravity::compute_self_gravity(*ctx.solver, p, ctx.have_forces);
+    else
+      gravity::clear_gravity(p);
+  }
+  if (ctx.hydro) {
+    ScopedPhase t(ctx.timers, "hydro");
+    std::vector<double> vx, vy, vz, u;
+    if (h_pred > 0) {
+      vx = p.vx;
+      vy = p.vy;
+      vz = p.vz;
+      u = p.u;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        p.vx[i] += h_pred * (p.ax[i] + p.hax[i]);
+        p.vy[i] += h_pred * (p.ay[i] + p.hay[i]);
+        p.vz[i] += h_pred * (p.az[i] + p.haz[i]);
+        p.u[i] = std::max(0.0, p.u[i] + h_pred * p.dudt[i]);
+      }
+    }
+    Periodicity per;
+    if (ctx.c.periodic) per.box = ctx.box;
+    const auto st = sph::hydro_step(p, per, ctx.c.hydro);
+    ctx.hydro_unconverged += st.not_converged;
+    if (h_pred > 0) {
+      p.vx.swap(vx);
+      p.vy.swap(vy);
+      p.vz.swap(vz);
+      p.u.swap(u);
+    }
+  }
   ctx.have_forces = true;
 }
 
-void kick(Particles& p, double h) {
+void kick(Particles& p, double h, bool hydro) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for simd schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     p.vx[i] += h * p.ax[i];
     p.vy[i] += h * p.ay[i];
     p.vz[i] += h * p.az[i];
+  }
+  if (!hydro) return;
+#pragma omp parallel for simd schedule(static) if (n > kParallelThreshold)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    p.vx[i] += h * p.hax[i];
+    p.vy[i] += h * p.hay[i];
+    p.vz[i] += h * p.haz[i];
+    p.u[i] = std::max(0.0, p.u[i] + h * p.dudt[i]);
   }
 }
 
@@ -110,7 +157,15 @@ io::WriteInfo write_info(const Context& ctx, double time) {
                {"TimeStep", ctx.c.dt},
                {"PeriodicBoundariesOn", ctx.c.periodic ? 1.0 : 0.0},
                {"SelfGravityOn", ctx.c.gravity.enabled ? 1.0 : 0.0}};
-  w.strings = {{"SofteningKernel", ctx.c.gravity.spline ? "spline" : "plummer"},
+  w.numbers.emplace_back("HydroOn", ctx.hydro ? 1.0 : 0.0);
+  w.numbers.emplace_back("Gamma", ctx.c.hydro.forces.gamma);
+  w.numbers.emplace_back("DesNumNgb", ctx.c.hydro.density.neighbours);
+  w.numbers.emplace_back("ArtViscAlpha", ctx.c.hydro.forces.alpha);
+  w.numbers.emplace_back("ArtViscBeta", ctx.c.hydro.forces.beta);
+  w.strings = {{"SPHKernel", sph::kernel_name(ctx.c.hydro.density.kernel)},
+               {"SmoothingLengthConvention",
+                "support radius H (W = 0 beyond H); Monaghan's h = H / 2 for cubic_spline"},
+               {"SofteningKernel", ctx.c.gravity.spline ? "spline" : "plummer"},
                {"GravitySolver", ctx.solver->name()}};
   return w;
 }
@@ -169,6 +224,7 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
     }
   }
 
+  ctx.hydro = c.hydro.enabled && has_gas(p);
   gravity::Params gp = c.gravity;
   if (c.periodic) gp.box = ctx.box[0];
   {
@@ -260,13 +316,13 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
     const double h = t_next - state.time;
     {
       ScopedPhase t(ctx.timers, "kick/drift");
-      kick(p, 0.5 * h);
+      kick(p, 0.5 * h, ctx.hydro);
       drift(p, h, ctx.box, c.periodic);
     }
-    compute_forces(ctx, p);
+    compute_forces(ctx, p, 0.5 * h);
     {
       ScopedPhase t(ctx.timers, "kick/drift");
-      kick(p, 0.5 * h);
+      kick(p, 0.5 * h, ctx.hydro);
     }
     state.time = t_next;
     ++state.step;
@@ -289,6 +345,9 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
   checkpoint();
   timeline.flush();
   progress.finish(state.step, state.time);
+  if (ctx.hydro_unconverged > 0)
+    std::fprintf(stderr, "warning: %zu smoothing-length iterations stopped at hydro.max_iterations\n",
+                 ctx.hydro_unconverged);
   const double total = wall_seconds() - wall0;
   std::fprintf(stderr, "%s", ctx.timers.table(total).c_str());
   return steps;

@@ -70,6 +70,7 @@ config::Schema run_schema() {
               "snapshot times; default: one snapshot at time.end"),
           key("timeline_every", Kind::Int, "1", "steps between timeline.csv rows", 1.0)}});
   s.add(gravity::schema());
+  s.add(sph::hydro_schema());
   s.add({"checkpoint",
          {key("every_steps", Kind::Int, "1000", "steps between checkpoints (0: only at the end)", 0.0),
           key("every_seconds", Kind::Double, "0.0",
@@ -160,6 +161,7 @@ RunConfig parse_run_config(const YAML::Node& root, const std::string& origin,
   c.timeline_every = used["output"]["timeline_every"].as<std::int64_t>();
 
   c.gravity = gravity::parse(used["gravity"], c.units.G, origin);
+  c.hydro = sph::parse_hydro(used["hydro"], origin);
   c.checkpoint_every = used["checkpoint"]["every_steps"].as<std::int64_t>();
   c.checkpoint_seconds = used["checkpoint"]["every_seconds"].as<double>();
   c.checkpoint_keep = used["checkpoint"]["keep"].as<std::int64_t>();

@@ -25,6 +25,8 @@ struct Particles {
   std::vector<double> u;           ///< gas: internal energy per unit mass (0 for other species)
   std::vector<double> rho;         ///< gas: density (0 until computed, or as read)
   std::vector<double> hsml;        ///< gas: smoothing length (0 until computed, or as read)
+  std::vector<double> hax, hay, haz;  ///< gas: hydrodynamic accelerations of the last computation
+  std::vector<double> dudt;        ///< gas: du/dt of the last hydrodynamic computation
   std::vector<std::uint64_t> id;   ///< unique particle IDs
   std::vector<std::uint8_t> type;  ///< GADGET particle type (Species)
   std::vector<std::uint8_t> phase; ///< gas phase: 0 warm, 1 cold (0 for other species)
@@ -55,7 +57,8 @@ inline constexpr DoubleField kDoubleFields[] = {
     {"vx", &Particles::vx},   {"vy", &Particles::vy},   {"vz", &Particles::vz},
     {"ax", &Particles::ax},   {"ay", &Particles::ay},   {"az", &Particles::az},
     {"pot", &Particles::pot}, {"mass", &Particles::mass}, {"u", &Particles::u},
-    {"rho", &Particles::rho}, {"hsml", &Particles::hsml}};
+    {"rho", &Particles::rho}, {"hsml", &Particles::hsml}, {"hax", &Particles::hax},
+    {"hay", &Particles::hay}, {"haz", &Particles::haz},   {"dudt", &Particles::dudt}};
 
 /// Totals of a particle set: energies use the potential stored in the particles.
 struct Diagnostics {

@@ -1,0 +1,67 @@
+#include "multizoom/sph/hydro.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "multizoom/core/error.hpp"
+
+namespace multizoom::sph {
+
+namespace {
+config::Key key(std::string name, config::Kind kind, std::string dflt, std::string help,
+                double min = -INFINITY, double max = INFINITY, bool excl = false) {
+  config::Key k;
+  k.name = std::move(name);
+  k.kind = kind;
+  k.dflt = std::move(dflt);
+  k.min = min;
+  k.max = max;
+  k.min_exclusive = excl;
+  k.help = std::move(help);
+  return k;
+}
+}  // namespace
+
+config::Section hydro_schema() {
+  using config::Kind;
+  return {"hydro",
+          {key("enabled", Kind::Bool, "true", "SPH for gas particles (PartType0)"),
+           key("gamma", Kind::Double, "1.6666666666666667", "adiabatic index", 1.0, 10.0, true),
+           key("neighbours", Kind::Double, "25", "kernel-weighted neighbour number (paper: 25)",
+               1.0, 1000.0),
+           key("alpha", Kind::Double, "1.0", "Monaghan viscosity alpha (paper: 1)", 0.0, 10.0),
+           key("beta", Kind::Double, "2.0", "Monaghan viscosity beta (paper: 2)", 0.0, 20.0),
+           key("kernel", Kind::String, "cubic_spline",
+               "cubic_spline (M4, the paper's), wendland_c2 or wendland_c4"),
+           key("tolerance", Kind::Double, "1e-4",
+               "relative tolerance on the neighbour number of each smoothing length", 0.0, 0.5, true),
+           key("max_iterations", Kind::Int, "60", "bound on the smoothing-length iterations", 1, 1000)}};
+}
+
+HydroParams parse_hydro(const YAML::Node& s, const std::string& origin) {
+  HydroParams h;
+  h.enabled = s["enabled"].as<bool>();
+  KernelType k{};
+  const std::string name = s["kernel"].as<std::string>();
+  if (!parse_kernel(name, k))
+    throw InputError(fmt::format("{}: hydro.kernel: '{}' is not one of cubic_spline, wendland_c2, "
+                                 "wendland_c4", origin, name));
+  h.density.kernel = k;
+  h.density.neighbours = s["neighbours"].as<double>();
+  h.density.tolerance = s["tolerance"].as<double>();
+  h.density.max_iterations = s["max_iterations"].as<int>();
+  h.forces.kernel = k;
+  h.forces.gamma = s["gamma"].as<double>();
+  h.forces.alpha = s["alpha"].as<double>();
+  h.forces.beta = s["beta"].as<double>();
+  return h;
+}
+
+DensityStats hydro_step(Particles& p, const Periodicity& per, const HydroParams& prm) {
+  const DensityStats st = compute_density(p, per, prm.density);
+  compute_forces(p, per, prm.forces, p.hax, p.hay, p.haz, p.dudt);
+  return st;
+}
+
+}  // namespace multizoom::sph

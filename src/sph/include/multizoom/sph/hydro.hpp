@@ -1,0 +1,30 @@
+#pragma once
+/// The `hydro` section of a run and one hydrodynamic evaluation (densities, then forces and du/dt)
+/// of the gas particles, as the run loop calls it.
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+
+#include "multizoom/config/schema.hpp"
+#include "multizoom/sph/density.hpp"
+#include "multizoom/sph/forces.hpp"
+
+namespace multizoom::sph {
+
+/// Validated parameters of the `hydro` section.
+struct HydroParams {
+  bool enabled = true;   ///< SPH on gas particles (ignored when there is no gas)
+  DensityParams density; ///< kernel, neighbours, tolerance, max_iterations
+  ForceParams forces;    ///< kernel, gamma, alpha, beta
+};
+
+/// The `hydro` section of the configuration schema.
+config::Section hydro_schema();
+
+/// Reads a validated `hydro` section. Throws InputError naming the key on a bad kernel name.
+HydroParams parse_hydro(const YAML::Node& section, const std::string& origin);
+
+/// Densities, smoothing lengths, accelerations p.hax/hay/haz and p.dudt of every gas particle.
+DensityStats hydro_step(Particles& p, const Periodicity& per, const HydroParams& prm);
+
+}  // namespace multizoom::sph
