@@ -10,6 +10,27 @@
 
 namespace multizoom::config {
 
+Key key(std::string name, Kind kind, std::optional<std::string> dflt, std::string help, double min,
+        double max, bool min_exclusive) {
+  Key k;
+  k.name = std::move(name);
+  k.kind = kind;
+  k.dflt = std::move(dflt);
+  k.optional = !k.dflt.has_value();
+  k.min = min;
+  k.max = max;
+  k.min_exclusive = min_exclusive;
+  k.help = std::move(help);
+  return k;
+}
+
+Key required_key(std::string name, Kind kind, std::string help, double min, double max,
+                 bool min_exclusive) {
+  Key k = key(std::move(name), kind, std::nullopt, std::move(help), min, max, min_exclusive);
+  k.optional = false;
+  return k;
+}
+
 void Schema::add(const Section& s) {
   for (auto& existing : sections) {
     if (existing.name == s.name) {

@@ -7,21 +7,7 @@
 
 namespace multizoom::gravity {
 
-namespace {
-config::Key key(std::string name, config::Kind kind, std::optional<std::string> dflt,
-                std::string help, double min = -INFINITY, double max = INFINITY, bool excl = false) {
-  config::Key k;
-  k.name = std::move(name);
-  k.kind = kind;
-  k.dflt = std::move(dflt);
-  k.optional = !k.dflt.has_value();
-  k.min = min;
-  k.max = max;
-  k.min_exclusive = excl;
-  k.help = std::move(help);
-  return k;
-}
-}  // namespace
+using config::key;
 
 config::Section schema() {
   using config::Kind;

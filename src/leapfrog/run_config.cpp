@@ -14,26 +14,8 @@ namespace {
 using config::Key;
 using config::Kind;
 
-Key key(std::string name, Kind kind, std::optional<std::string> dflt, std::string help,
-        double min = -INFINITY, double max = INFINITY, bool min_exclusive = false) {
-  Key k;
-  k.name = std::move(name);
-  k.kind = kind;
-  k.dflt = std::move(dflt);
-  k.optional = !k.dflt.has_value();
-  k.min = min;
-  k.max = max;
-  k.min_exclusive = min_exclusive;
-  k.help = std::move(help);
-  return k;
-}
-
-Key required(std::string name, Kind kind, std::string help, double min = -INFINITY,
-             double max = INFINITY, bool min_exclusive = false) {
-  Key k = key(std::move(name), kind, std::nullopt, std::move(help), min, max, min_exclusive);
-  k.optional = false;
-  return k;
-}
+using config::key;
+using config::required_key;
 
 std::filesystem::path resolve(const std::filesystem::path& base, const std::string& p) {
   std::filesystem::path path(p);
@@ -44,7 +26,7 @@ std::filesystem::path resolve(const std::filesystem::path& base, const std::stri
 
 config::Schema run_schema() {
   config::Schema s;
-  s.add({"ics", {required("file", Kind::String, "initial conditions, HDF5 in the GADGET-4 layout "
+  s.add({"ics", {required_key("file", Kind::String, "initial conditions, HDF5 in the GADGET-4 layout "
                                                 "(relative to the configuration file)")}});
   s.add({"box",
          {key("size", Kind::Triple, std::nullopt,
@@ -62,8 +44,8 @@ config::Schema run_schema() {
               0.0, INFINITY, true)}});
   s.add({"time",
          {key("begin", Kind::Double, "0.0", "start time"),
-          required("end", Kind::Double, "end time"),
-          required("dt", Kind::Double, "fixed time step", 0.0, INFINITY, true)}});
+          required_key("end", Kind::Double, "end time"),
+          required_key("dt", Kind::Double, "fixed time step", 0.0, INFINITY, true)}});
   s.add({"output",
          {key("dir", Kind::String, "\"out\"", "output folder (relative to the configuration file)"),
           key("times", Kind::DoubleList, std::nullopt,

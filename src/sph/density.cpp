@@ -1,5 +1,7 @@
 #include "multizoom/sph/density.hpp"
 
+#include "gas_tree.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -39,33 +41,16 @@ Sums sums(const Octree& t, const std::vector<double>& mass_sorted, const Periodi
 
 DensityStats compute_density(Particles& p, const Periodicity& per, const DensityParams& prm) {
   DensityStats st;
-  // Gas particles only.
-  std::vector<std::size_t> gas;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.type[i] == static_cast<std::uint8_t>(Species::Gas)) gas.push_back(i);
+  const GasTree gt(p, per);
+  const std::vector<std::size_t>& gas = gt.gas;
   if (gas.empty()) return st;
-  std::vector<double> gx(gas.size()), gy(gas.size()), gz(gas.size()), gm(gas.size());
-  for (std::size_t k = 0; k < gas.size(); ++k) {
-    gx[k] = p.x[gas[k]];
-    gy[k] = p.y[gas[k]];
-    gz[k] = p.z[gas[k]];
-    gm[k] = p.mass[gas[k]];
-  }
-  std::array<double, 3> lo{};
-  double size = 0;
-  bounding_cube(gx.data(), gy.data(), gz.data(), gas.size(), lo, size);
-  if (per.box[0] > 0 && per.box[1] > 0 && per.box[2] > 0) {
-    lo = {0, 0, 0};
-    size = std::max({per.box[0], per.box[1], per.box[2]});
-  }
-  Octree t;
-  build_octree(t, gx.data(), gy.data(), gz.data(), gm.data(), gas.size(), lo, size, 16);
+  const Octree& t = gt.tree;
+  const double size = t.size;
 
   // Starting guess where none is given: the radius holding `neighbours` particles at the mean
   // density of the tree's root volume.
-  const double volume = per.box[0] > 0 && per.box[1] > 0 && per.box[2] > 0
-                            ? per.box[0] * per.box[1] * per.box[2]
-                            : size * size * size;
+  const double volume = GasTree::fully_periodic(per) ? per.box[0] * per.box[1] * per.box[2]
+                                                     : size * size * size;
   const double h0 = std::cbrt(3.0 * prm.neighbours * volume /
                               (4.0 * std::numbers::pi * static_cast<double>(gas.size())));
   double hmax = INFINITY;

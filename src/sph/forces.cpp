@@ -1,5 +1,7 @@
 #include "multizoom/sph/forces.hpp"
 
+#include "gas_tree.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -11,27 +13,11 @@ void compute_forces(const Particles& p, const Periodicity& per, const ForceParam
                     std::vector<double>& dudt) {
   const std::size_t n_all = p.size();
   for (auto* v : {&hax, &hay, &haz, &dudt}) v->assign(n_all, 0.0);
-  std::vector<std::size_t> gas;
-  for (std::size_t i = 0; i < n_all; ++i)
-    if (p.type[i] == static_cast<std::uint8_t>(Species::Gas)) gas.push_back(i);
+  const GasTree gt(p, per);
+  const std::vector<std::size_t>& gas = gt.gas;
   if (gas.empty()) return;
   const std::size_t n = gas.size();
-  std::vector<double> x(n), y(n), z(n), m(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    x[k] = p.x[gas[k]];
-    y[k] = p.y[gas[k]];
-    z[k] = p.z[gas[k]];
-    m[k] = p.mass[gas[k]];
-  }
-  std::array<double, 3> lo{};
-  double size = 0;
-  bounding_cube(x.data(), y.data(), z.data(), n, lo, size);
-  if (per.box[0] > 0 && per.box[1] > 0 && per.box[2] > 0) {
-    lo = {0, 0, 0};
-    size = std::max({per.box[0], per.box[1], per.box[2]});
-  }
-  Octree t;
-  build_octree(t, x.data(), y.data(), z.data(), m.data(), n, lo, size, 16);
+  const Octree& t = gt.tree;
   // Per-particle state in tree order, and the largest H below each node (children after parents,
   // so a reverse sweep fills it bottom-up).
   std::vector<double> H(n), rho(n), P(n), c(n), vx(n), vy(n), vz(n), pr(n);

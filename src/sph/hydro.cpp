@@ -8,20 +8,7 @@
 
 namespace multizoom::sph {
 
-namespace {
-config::Key key(std::string name, config::Kind kind, std::string dflt, std::string help,
-                double min = -INFINITY, double max = INFINITY, bool excl = false) {
-  config::Key k;
-  k.name = std::move(name);
-  k.kind = kind;
-  k.dflt = std::move(dflt);
-  k.min = min;
-  k.max = max;
-  k.min_exclusive = excl;
-  k.help = std::move(help);
-  return k;
-}
-}  // namespace
+using config::key;
 
 config::Section hydro_schema() {
   using config::Kind;

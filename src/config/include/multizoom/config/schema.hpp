@@ -34,6 +34,17 @@ struct Key {
   std::string help;                 ///< one line for documentation and messages
 };
 
+/// A key with a default (`dflt` as YAML text) or, when `dflt` is empty, an optional key without
+/// one; numbers are checked against [min, max] (min excluded when `min_exclusive`).
+Key key(std::string name, Kind kind, std::optional<std::string> dflt, std::string help,
+        double min = -std::numeric_limits<double>::infinity(),
+        double max = std::numeric_limits<double>::infinity(), bool min_exclusive = false);
+
+/// A key that must be given.
+Key required_key(std::string name, Kind kind, std::string help,
+                 double min = -std::numeric_limits<double>::infinity(),
+                 double max = std::numeric_limits<double>::infinity(), bool min_exclusive = false);
+
 /// A named section holding keys; the section named "" holds top-level scalar keys.
 struct Section {
   std::string name;       ///< section name ("" for top-level keys)
