@@ -13,6 +13,7 @@
 #include "multizoom/gravity/direct.hpp"
 #include "multizoom/io/checkpoint.hpp"
 #include "multizoom/io/snapshot.hpp"
+#include "multizoom/octree/octree.hpp"
 #include "multizoom/leapfrog/progress.hpp"
 #include "multizoom/leapfrog/stepping.hpp"
 #include "multizoom/leapfrog/timeline.hpp"
@@ -170,18 +171,6 @@ io::WriteInfo write_info(const Context& ctx, double time) {
   return w;
 }
 
-void bounding_cube(const Particles& p, std::array<double, 3>& lo, double& size) {
-  double mn[3] = {INFINITY, INFINITY, INFINITY}, mx[3] = {-INFINITY, -INFINITY, -INFINITY};
-  const std::vector<double>* c[3] = {&p.x, &p.y, &p.z};
-  for (int d = 0; d < 3; ++d)
-    for (double v : *c[d]) {
-      mn[d] = std::min(mn[d], v);
-      mx[d] = std::max(mx[d], v);
-    }
-  size = std::max({mx[0] - mn[0], mx[1] - mn[1], mx[2] - mn[2]}) * (1 + 1e-12) + 1e-300;
-  lo = {mn[0], mn[1], mn[2]};
-}
-
 void prune_checkpoints(const std::filesystem::path& dir, std::int64_t keep) {
   std::vector<std::filesystem::path> found;
   std::error_code ec;
@@ -265,7 +254,7 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
       lo = {0, 0, 0};
       size = std::max({ctx.box[0], ctx.box[1], ctx.box[2]});
     } else {
-      bounding_cube(p, lo, size);
+      bounding_cube(p.x.data(), p.y.data(), p.z.data(), p.size(), lo, size);
     }
     morton_reorder(p, lo, size);
     compute_forces(ctx, p);
