@@ -7,5 +7,6 @@ add_subdirectory(gravity)
 add_subdirectory(leapfrog)
 add_subdirectory(ics)
 add_subdirectory(cosmology)
+add_subdirectory(zoom)
 
 add_subdirectory(powerspectrum)

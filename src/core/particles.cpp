@@ -9,6 +9,7 @@ namespace multizoom {
 void Particles::resize(std::size_t n) {
   for (const auto& f : kDoubleFields) (this->*f.member).resize(n, 0.0);
   id.resize(n, 0);
+  parent_id.resize(n, 0);
   type.resize(n, 0);
   phase.resize(n, 0);
 }
@@ -24,6 +25,7 @@ void Particles::push_back(std::uint8_t t, std::uint64_t ident, double m, std::ar
   for (auto* v : {&ax, &ay, &az, &pot, &u, &rho, &hsml, &hax, &hay, &haz, &dudt}) v->push_back(0.0);
   mass.push_back(m);
   id.push_back(ident);
+  parent_id.push_back(0);
   type.push_back(t);
   phase.push_back(0);
 }
@@ -44,6 +46,7 @@ void Particles::permute(std::span<const std::size_t> perm) {
   for (const auto& f : kDoubleFields) apply(this->*f.member, perm, sd);
   std::vector<std::uint64_t> si;
   apply(id, perm, si);
+  apply(parent_id, perm, si);
   std::vector<std::uint8_t> st;
   apply(type, perm, st);
   apply(phase, perm, st);

@@ -19,6 +19,7 @@ void write_particles(hid_t file, const char* group, const Particles& p) {
   for (const auto& fld : kDoubleFields)
     h5::write_doubles(g.get(), fld.name, (p.*fld.member).data(), n, 1);
   h5::write_u64(g.get(), "id", p.id.data(), n);
+  h5::write_u64(g.get(), "parent_id", p.parent_id.data(), n);
   h5::write_u8(g.get(), "type", p.type.data(), n);
   h5::write_u8(g.get(), "phase", p.phase.data(), n);
 }
@@ -29,13 +30,18 @@ Particles read_particles(hid_t file, const char* group, const std::string& name)
   Particles p;
   for (const auto& fld : kDoubleFields) p.*fld.member = h5::read_doubles(g.get(), fld.name, pw);
   p.id = h5::read_u64(g.get(), "id", pw);
+  // Absent in checkpoints of versions before zoom splitting: no parents.
+  p.parent_id = h5::exists(g.get(), "parent_id") ? h5::read_u64(g.get(), "parent_id", pw)
+                                                 : std::vector<std::uint64_t>(p.id.size(), 0);
   p.type = h5::read_u8(g.get(), "type", pw);
   p.phase = h5::read_u8(g.get(), "phase", pw);
   for (const auto& fld : kDoubleFields)
     if ((p.*fld.member).size() != p.id.size())
       throw InputError(fmt::format("{}/{}: length differs from /{}/id", pw, fld.name, group));
-  if (p.type.size() != p.id.size() || p.phase.size() != p.id.size())
-    throw InputError(fmt::format("{}/type, phase: length differs from /{}/id", pw, group));
+  if (p.type.size() != p.id.size() || p.phase.size() != p.id.size() ||
+      p.parent_id.size() != p.id.size())
+    throw InputError(
+        fmt::format("{}/type, phase, parent_id: length differs from /{}/id", pw, group));
   return p;
 }
 
@@ -60,6 +66,16 @@ void write_checkpoint(const std::filesystem::path& file, const Particles& p, con
     h5::write_attr(st.get(), "StepLimit", s.step_limit);
     h5::write_attr(st.get(), "Configuration", s.config_yaml);
     h5::write_attr(st.get(), "CodeVersion", code_version());
+    if (!s.counters.empty()) {
+      std::string names;
+      std::vector<double> values;
+      for (const auto& [k, v] : s.counters) {
+        names += (names.empty() ? "" : ",") + k;
+        values.push_back(v);
+      }
+      h5::write_attr(st.get(), "CounterNames", names);
+      h5::write_attr(st.get(), "CounterValues", values);
+    }
     write_particles(f.get(), "Particles", p);
     if (ghosts.size() > 0) write_particles(f.get(), "Ghosts", ghosts);
     h5::commit(f, tmp, final_path);
@@ -91,6 +107,17 @@ Particles read_checkpoint(const std::filesystem::path& file, RunState& s, Partic
                      ? h5::read_attr_doubles(st.get(), "StepLimit", what).at(0)
                      : INFINITY;
   s.config_yaml = h5::read_attr_string(st.get(), "Configuration", what);
+  s.counters.clear();
+  if (H5Aexists(st.get(), "CounterNames") > 0) {
+    const std::string names = h5::read_attr_string(st.get(), "CounterNames", what);
+    const auto values = h5::read_attr_doubles(st.get(), "CounterValues", what);
+    std::size_t start = 0;
+    for (double v : values) {
+      const std::size_t end = std::min(names.find(',', start), names.size());
+      s.counters.emplace_back(names.substr(start, end - start), v);
+      start = end + 1;
+    }
+  }
   Particles p = read_particles(f.get(), "Particles", name);
   if (ghosts)
     *ghosts = h5::exists(f.get(), "Ghosts") ? read_particles(f.get(), "Ghosts", name) : Particles{};

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -207,6 +209,32 @@ void write_u64(hid_t loc, const std::string& name, const std::uint64_t* data, hs
 }
 void write_u8(hid_t loc, const std::string& name, const std::uint8_t* data, hsize_t rows) {
   write_dataset(loc, name, H5T_NATIVE_UINT8, H5T_STD_U8LE, data, rows, 1);
+}
+
+void write_chunked(hid_t loc, const std::string& name, hid_t mem, hid_t file_type, const void* data,
+                   const std::vector<hsize_t>& dims, const std::vector<hsize_t>& chunk, int level) {
+  const int rank = static_cast<int>(dims.size());
+  Handle space(H5Screate_simple(rank, dims.data(), nullptr), H5Sclose);
+  Handle plist(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  bool empty = false;
+  for (hsize_t d : dims) empty = empty || d == 0;
+  if (!empty) {
+    std::vector<hsize_t> c(chunk);
+    for (std::size_t i = 0; i < c.size(); ++i) c[i] = std::max<hsize_t>(1, std::min(c[i], dims[i]));
+    if (H5Pset_chunk(plist.get(), rank, c.data()) < 0 || H5Pset_shuffle(plist.get()) < 0 ||
+        H5Pset_deflate(plist.get(), static_cast<unsigned>(level)) < 0)
+      throw RunError(fmt::format("cannot set up chunked compression for dataset '{}'", name));
+  }
+  Handle d(H5Dcreate2(loc, name.c_str(), file_type, space.get(), H5P_DEFAULT, plist.get(),
+                      H5P_DEFAULT),
+           H5Dclose);
+  if (!d.valid()) throw RunError(fmt::format("cannot create dataset '{}'", name));
+  if (!empty && H5Dwrite(d.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    throw RunError(fmt::format("cannot write dataset '{}'", name));
+}
+
+std::vector<float> read_floats(hid_t loc, const std::string& name, const std::string& what) {
+  return read_dataset<float>(loc, name, what, H5T_NATIVE_FLOAT, H5T_FLOAT);
 }
 
 void commit(Handle& file, const std::string& tmp, const std::string& final_path) {

@@ -76,6 +76,13 @@ void write_doubles(hid_t loc, const std::string& name, const double* data, hsize
 void write_u64(hid_t loc, const std::string& name, const std::uint64_t* data, hsize_t rows);
 void write_u8(hid_t loc, const std::string& name, const std::uint8_t* data, hsize_t rows);
 
+// Writes a dataset of any rank, chunked (chunk dims, each >= 1) and compressed with shuffle and
+// deflate at `level`. An empty dataset (a zero dimension) is written contiguous.
+void write_chunked(hid_t loc, const std::string& name, hid_t mem, hid_t file_type, const void* data,
+                   const std::vector<hsize_t>& dims, const std::vector<hsize_t>& chunk, int level);
+// Reads a whole float dataset converted to native float.
+std::vector<float> read_floats(hid_t loc, const std::string& name, const std::string& what);
+
 // Closes `file` and renames tmp -> final atomically; throws RunError.
 void commit(Handle& file, const std::string& tmp, const std::string& final_path);
 

@@ -164,6 +164,11 @@ Snapshot read_snapshot(const std::filesystem::path& path) {
       p.push_back(static_cast<std::uint8_t>(t), ids[i], mass[i],
                   {pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]},
                   {vel[3 * i], vel[3 * i + 1], vel[3 * i + 2]});
+    if (h5::exists(grp.get(), "ParentIDs")) {
+      check_shape("ParentIDs", 1);
+      const auto par = h5::read_u64(grp.get(), "ParentIDs", what);
+      std::copy(par.begin(), par.end(), p.parent_id.begin() + static_cast<std::ptrdiff_t>(first));
+    }
     if (t == static_cast<int>(Species::Gas)) {
       // Optional gas fields: each finite and non-negative where present.
       auto optional_field = [&](const char* ds, std::vector<double>& dst) {
@@ -316,6 +321,9 @@ void write_snapshot(const std::filesystem::path& file, const Particles& p, const
       h5::write_doubles(g.get(), "Velocities", buf.data(), n, 3);
       gather1(idx, p.id, ids);
       h5::write_u64(g.get(), "ParticleIDs", ids.data(), n);
+      gather1(idx, p.parent_id, ids);
+      if (std::any_of(ids.begin(), ids.end(), [](std::uint64_t v) { return v != 0; }))
+        h5::write_u64(g.get(), "ParentIDs", ids.data(), n);
       gather1(idx, p.mass, buf);
       h5::write_doubles(g.get(), "Masses", buf.data(), n, 1);
       if (t == static_cast<int>(Species::Gas)) {

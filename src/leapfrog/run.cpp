@@ -18,6 +18,7 @@
 #include "multizoom/leapfrog/stepping.hpp"
 #include "multizoom/leapfrog/timeline.hpp"
 #include "multizoom/octree/octree.hpp"
+#include "zoom_driver.hpp"
 
 namespace multizoom::leapfrog {
 
@@ -93,6 +94,8 @@ struct Context {
   double step_limit = INFINITY;       // adaptive step limit of the last force computation
   std::vector<double> keep_vx, keep_vy, keep_vz, keep_u;  // see compute_forces
   std::optional<cosmology::Background> bg;  // comoving integration (velocities hold p = a^2 dx/dt)
+  std::unique_ptr<ZoomDriver> zoom;  // record / replay of a zoom region (null when neither)
+  double force_time = 0;             // the time of the next force computation (tidal replay)
   // The scale factor at cosmic time t (comoving runs), from a_begin without accumulation.
   double a_of(double t) const {
     return bg->advance(c.cosmology.a_begin(), std::max(0.0, t - c.t_begin));
@@ -115,6 +118,10 @@ void compute_forces(Context& ctx, Particles& p, double h_pred = 0.0) {
       gravity::compute_self_gravity(*ctx.solver, p, ctx.have_forces);
     else
       gravity::clear_gravity(p);
+  }
+  if (ctx.zoom) {
+    ScopedPhase t(ctx.timers, "zoom replay");
+    ctx.zoom->add_tidal(ctx.force_time, p);
   }
   if (ctx.hydro) {
     ScopedPhase t(ctx.timers, "hydro");
@@ -312,6 +319,14 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
   em << c.used;
   state.config_yaml = em.c_str();
   state.threads = threads;
+  if (c.record.enabled || c.replay.enabled) {
+    ScopedPhase t(ctx.timers, "zoom setup");
+    ctx.zoom = std::make_unique<ZoomDriver>(c, *ctx.solver, ctx.box, p, state.config_yaml);
+    if (restarted)
+      ctx.zoom->resume(p, state);
+    else
+      ctx.zoom->start_fresh(p, ctx.ghosts, state.time);
+  }
 
   TimeGrid grid{c.t_begin, c.dt, c.t_end, c.out_times};
   {
@@ -345,7 +360,12 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
       bounding_cube(p.x.data(), p.y.data(), p.z.data(), p.size(), lo, size);
     }
     morton_reorder(p, lo, size);
+    ctx.force_time = state.time;
     compute_forces(ctx, p);
+    if (ctx.zoom) {
+      ScopedPhase t(ctx.timers, "zoom record");
+      ctx.zoom->record_initial(state.time, p);
+    }
   }
 
   Timeline timeline(c.out_dir / "timeline.csv",
@@ -387,6 +407,7 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
     timeline.flush();
     state.wall_s = wall_now();
     state.step_limit = ctx.step_limit;
+    if (ctx.zoom) ctx.zoom->before_checkpoint(state);
     io::write_checkpoint(c.out_dir / "checkpoints" / io::checkpoint_name(state.step), p, state,
                          ctx.ghosts);
     prune_checkpoints(c.out_dir / "checkpoints", c.checkpoint_keep);
@@ -424,6 +445,11 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
       drift(p, dr, ctx.box, c.periodic);
       drift(ctx.ghosts, h, ctx.box, c.periodic);
     }
+    if (ctx.zoom) {
+      ScopedPhase t(ctx.timers, "zoom replay");
+      ctx.zoom->after_drift(p);
+    }
+    ctx.force_time = t_next;
     compute_forces(ctx, p, 0.5 * h);
     {
       ScopedPhase t(ctx.timers, "kick/drift");
@@ -432,6 +458,10 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
     state.time = t_next;
     ++state.step;
     ++steps;
+    if (ctx.zoom) {
+      ScopedPhase t(ctx.timers, "zoom record");
+      ctx.zoom->after_step(state.step, state.time, p, ctx.ghosts);
+    }
     const bool due = grid.output_due(state.next_output, state.time);
     if (due || state.step % static_cast<std::uint64_t>(c.timeline_every) == 0 ||
         grid.finished(state.time))
@@ -450,6 +480,7 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
   checkpoint();
   timeline.flush();
   progress.finish(state.step, state.time);
+  if (ctx.zoom) ctx.zoom->finish(p);
   if (ctx.hydro_unconverged > 0)
     std::fprintf(stderr,
                  "warning: %zu smoothing-length iterations stopped at hydro.max_iterations\n",

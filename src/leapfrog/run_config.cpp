@@ -7,6 +7,7 @@
 
 #include "multizoom/core/error.hpp"
 #include "multizoom/cosmology/background.hpp"
+#include "multizoom/zoom/params.hpp"
 
 namespace multizoom::leapfrog {
 
@@ -73,6 +74,8 @@ config::Schema run_schema() {
   s.add(gravity::schema());
   s.add(sph::hydro_schema());
   s.add(cosmology::schema());
+  s.add(zoom::record_schema());
+  s.add(zoom::replay_schema());
   s.add({"checkpoint",
          {key("every_steps", Kind::Int, "1000", "steps between checkpoints (0: only at the end)",
               0.0),
@@ -230,6 +233,15 @@ RunConfig parse_run_config(const YAML::Node& root, const std::string& origin,
   c.checkpoint_seconds = used["checkpoint"]["every_seconds"].as<double>();
   c.checkpoint_keep = used["checkpoint"]["keep"].as<std::int64_t>();
   c.threads = used["threads"].as<std::int64_t>();
+  c.record = zoom::parse_record(used["record"], origin);
+  c.replay = zoom::parse_replay(used["replay"], origin, base_dir);
+  if (c.replay.enabled) {
+    used["replay"]["dir"] = c.replay.dir.string();
+    if (c.courant > 0)
+      throw InputError(fmt::format("{}: time.courant: adaptive steps are not available with "
+                                   "replay (the steps must meet the parent's record times)",
+                                   origin));
+  }
 
   if (c.periodic && c.gravity.enabled) {
     if (c.box && !((*c.box)[0] == (*c.box)[1] && (*c.box)[1] == (*c.box)[2]))

@@ -28,6 +28,7 @@ struct Particles {
   std::vector<double> hax, hay, haz;  ///< gas: hydrodynamic accelerations of the last computation
   std::vector<double> dudt;        ///< gas: du/dt of the last hydrodynamic computation
   std::vector<std::uint64_t> id;   ///< unique particle IDs
+  std::vector<std::uint64_t> parent_id;  ///< ID of the particle this one was split from (0: none)
   std::vector<std::uint8_t> type;  ///< GADGET particle type (Species)
   std::vector<std::uint8_t> phase; ///< gas phase: 0 warm, 1 cold (0 for other species)
 

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "multizoom/core/particles.hpp"
 
@@ -18,6 +20,9 @@ struct RunState {
   std::int64_t threads = 1;       ///< OpenMP threads of the run (bit-for-bit needs the same count)
   double step_limit = 0.0;        ///< adaptive step limit from the last force computation (inf: none)
   std::string config_yaml;        ///< the configuration used, as YAML text
+  /// Named counters of components that keep state across steps (e.g. the zoom replay's next
+  /// particle ID and inflow totals), restored as they were.
+  std::vector<std::pair<std::string, double>> counters;
 };
 
 /// Writes a checkpoint file (FILE.tmp, then rename): the state, the particles (/Particles) and the

@@ -15,6 +15,7 @@
 #include "multizoom/cosmology/params.hpp"
 #include "multizoom/gravity/gravity.hpp"
 #include "multizoom/sph/hydro.hpp"
+#include "multizoom/zoom/params.hpp"
 
 namespace multizoom::leapfrog {
 
@@ -37,6 +38,8 @@ struct RunConfig {
   gravity::Params gravity;                   ///< gravity section
   sph::HydroParams hydro;                    ///< hydro section
   cosmology::Params cosmology;               ///< cosmology section (comoving when enabled)
+  zoom::RecordParams record;                 ///< record section (a zoom region's boundary)
+  zoom::ReplayParams replay;                 ///< replay section (a parent's recording)
   std::int64_t checkpoint_every = 1000;      ///< checkpoint.every_steps (0: only at the end)
   double checkpoint_seconds = 0.0;           ///< checkpoint.every_seconds (0: off)
   std::int64_t checkpoint_keep = 2;          ///< checkpoint.keep (newest kept)

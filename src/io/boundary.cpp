@@ -1,0 +1,314 @@
+#include "multizoom/io/boundary.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "h5.hpp"
+#include "multizoom/core/error.hpp"
+#include "multizoom/core/version.hpp"
+
+namespace multizoom::io {
+
+namespace {
+
+constexpr int kLevel = 4;             // deflate level: fast, most of the gain
+constexpr hsize_t kChunkRows = 4096;  // particle rows per chunk
+
+void write_vec3(hid_t g, const char* name, const Particles& p, std::vector<double> Particles::*a,
+                std::vector<double> Particles::*b, std::vector<double> Particles::*c,
+                const std::vector<std::size_t>& idx) {
+  std::vector<double> buf(3 * idx.size());
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    buf[3 * k] = (p.*a)[idx[k]];
+    buf[3 * k + 1] = (p.*b)[idx[k]];
+    buf[3 * k + 2] = (p.*c)[idx[k]];
+  }
+  h5::write_chunked(g, name, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, buf.data(), {idx.size(), 3},
+                    {kChunkRows, 3}, kLevel);
+}
+
+template <class T>
+void write_vec1(hid_t g, const char* name, const std::vector<T>& v, hid_t mem, hid_t ft) {
+  h5::write_chunked(g, name, mem, ft, v.data(), {v.size()}, {kChunkRows}, kLevel);
+}
+
+// Concatenates the particle sets of the steps into one group with per-step offsets.
+void write_sets(hid_t file, const char* group, std::span<const BoundaryStep> steps,
+                Particles BoundaryStep::*set, std::vector<double> BoundaryStep::*grad) {
+  Particles all;
+  std::vector<double> grads;
+  std::vector<std::uint64_t> offsets{0};
+  for (const auto& s : steps) {
+    const Particles& p = s.*set;
+    const auto& gr = s.*grad;
+    if (gr.size() != 6 * p.size())
+      throw RunError(fmt::format("boundary step {}: {} gradients for {} particles", s.step,
+                                 gr.size() / 6, p.size()));
+    for (const auto& f : kDoubleFields)
+      (all.*f.member).insert((all.*f.member).end(), (p.*f.member).begin(), (p.*f.member).end());
+    all.id.insert(all.id.end(), p.id.begin(), p.id.end());
+    all.parent_id.insert(all.parent_id.end(), p.parent_id.begin(), p.parent_id.end());
+    all.type.insert(all.type.end(), p.type.begin(), p.type.end());
+    all.phase.insert(all.phase.end(), p.phase.begin(), p.phase.end());
+    grads.insert(grads.end(), gr.begin(), gr.end());
+    offsets.push_back(offsets.back() + p.size());
+  }
+  h5::Handle g = h5::create_group(file, group);
+  std::vector<std::size_t> idx(all.size());
+  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+  write_vec1(g.get(), "Offsets", offsets, H5T_NATIVE_UINT64, H5T_STD_U64LE);
+  write_vec3(g.get(), "Coordinates", all, &Particles::x, &Particles::y, &Particles::z, idx);
+  write_vec3(g.get(), "Velocities", all, &Particles::vx, &Particles::vy, &Particles::vz, idx);
+  write_vec3(g.get(), "Acceleration", all, &Particles::ax, &Particles::ay, &Particles::az, idx);
+  write_vec3(g.get(), "HydroAcceleration", all, &Particles::hax, &Particles::hay, &Particles::haz,
+             idx);
+  write_vec1(g.get(), "Masses", all.mass, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+  write_vec1(g.get(), "InternalEnergy", all.u, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+  write_vec1(g.get(), "Density", all.rho, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+  write_vec1(g.get(), "SmoothingLength", all.hsml, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+  write_vec1(g.get(), "DuDt", all.dudt, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+  write_vec1(g.get(), "ParticleIDs", all.id, H5T_NATIVE_UINT64, H5T_STD_U64LE);
+  write_vec1(g.get(), "ParentIDs", all.parent_id, H5T_NATIVE_UINT64, H5T_STD_U64LE);
+  write_vec1(g.get(), "ParticleType", all.type, H5T_NATIVE_UINT8, H5T_STD_U8LE);
+  write_vec1(g.get(), "Phase", all.phase, H5T_NATIVE_UINT8, H5T_STD_U8LE);
+  h5::write_chunked(g.get(), "Gradients", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, grads.data(),
+                    {all.size(), 6}, {kChunkRows, 6}, kLevel);
+}
+
+void read_sets(hid_t file, const char* group, const std::string& name,
+               std::vector<BoundaryStep>& steps, Particles BoundaryStep::*set,
+               std::vector<double> BoundaryStep::*grad) {
+  if (!h5::exists(file, group))
+    throw InputError(fmt::format("{}: group /{} is missing", name, group));
+  h5::Handle g = h5::open_group(file, group);
+  const std::string what = fmt::format("{}: /{}", name, group);
+  const auto off = h5::read_u64(g.get(), "Offsets", what);
+  if (off.size() != steps.size() + 1 || off.front() != 0 || !std::is_sorted(off.begin(), off.end()))
+    throw InputError(fmt::format("{}/Offsets: expected {} non-decreasing offsets from 0", what,
+                                 steps.size() + 1));
+  const std::size_t n = off.back();
+  auto vec = [&](const char* ds, std::size_t cols) {
+    auto v = h5::read_doubles(g.get(), ds, what);
+    if (v.size() != n * cols)
+      throw InputError(fmt::format("{}/{}: {} values, expected {}", what, ds, v.size(), n * cols));
+    for (double x : v)
+      if (!std::isfinite(x)) throw InputError(fmt::format("{}/{}: non-finite value", what, ds));
+    return v;
+  };
+  const auto pos = vec("Coordinates", 3), vel = vec("Velocities", 3), acc = vec("Acceleration", 3),
+             hacc = vec("HydroAcceleration", 3), mass = vec("Masses", 1),
+             u = vec("InternalEnergy", 1), rho = vec("Density", 1),
+             hsml = vec("SmoothingLength", 1), dudt = vec("DuDt", 1), gr = vec("Gradients", 6);
+  const auto ids = h5::read_u64(g.get(), "ParticleIDs", what);
+  const auto par = h5::read_u64(g.get(), "ParentIDs", what);
+  const auto type = h5::read_u8(g.get(), "ParticleType", what);
+  const auto phase = h5::read_u8(g.get(), "Phase", what);
+  if (ids.size() != n || par.size() != n || type.size() != n || phase.size() != n)
+    throw InputError(
+        fmt::format("{}: ParticleIDs, ParentIDs, ParticleType or Phase has a length "
+                    "other than {}",
+                    what, n));
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    Particles& p = steps[s].*set;
+    const std::size_t b = off[s], e = off[s + 1];
+    p.resize(e - b);
+    for (std::size_t i = b; i < e; ++i) {
+      const std::size_t k = i - b;
+      if (type[i] >= kNumTypes || !(mass[i] > 0))
+        throw InputError(fmt::format("{}: particle {} (ID {}) has type {} and mass {}", what, i,
+                                     ids[i], type[i], mass[i]));
+      p.x[k] = pos[3 * i];
+      p.y[k] = pos[3 * i + 1];
+      p.z[k] = pos[3 * i + 2];
+      p.vx[k] = vel[3 * i];
+      p.vy[k] = vel[3 * i + 1];
+      p.vz[k] = vel[3 * i + 2];
+      p.ax[k] = acc[3 * i];
+      p.ay[k] = acc[3 * i + 1];
+      p.az[k] = acc[3 * i + 2];
+      p.hax[k] = hacc[3 * i];
+      p.hay[k] = hacc[3 * i + 1];
+      p.haz[k] = hacc[3 * i + 2];
+      p.mass[k] = mass[i];
+      p.u[k] = u[i];
+      p.rho[k] = rho[i];
+      p.hsml[k] = hsml[i];
+      p.dudt[k] = dudt[i];
+      p.id[k] = ids[i];
+      p.parent_id[k] = par[i];
+      p.type[k] = type[i];
+      p.phase[k] = phase[i];
+    }
+    (steps[s].*grad)
+        .assign(gr.begin() + static_cast<std::ptrdiff_t>(6 * b),
+                gr.begin() + static_cast<std::ptrdiff_t>(6 * e));
+  }
+}
+
+}  // namespace
+
+std::string boundary_file_name(std::uint64_t first_step) {
+  return fmt::format("boundary_{:010d}.hdf5", first_step);
+}
+
+void write_boundary_file(const std::filesystem::path& file, const BoundaryHeader& h,
+                         std::span<const BoundaryStep> steps) {
+  if (steps.empty()) throw RunError(fmt::format("{}: no steps to write", file.string()));
+  const std::string final_path = file.string();
+  const std::string tmp = final_path + ".tmp";
+  try {
+    h5::Handle f = h5::create(tmp);
+    {
+      h5::Handle hd = h5::create_group(f.get(), "Header");
+      const hid_t g = hd.get();
+      h5::write_attr(g, "RegionLo", std::vector<double>(h.lo.begin(), h.lo.end()));
+      h5::write_attr(g, "RegionSize", h.size);
+      h5::write_attr(g, "GridNodes", static_cast<std::int64_t>(h.grid));
+      h5::write_attr(g, "BoxSize", std::vector<double>(h.box.begin(), h.box.end()));
+      h5::write_attr(g, "Periodic", static_cast<std::int64_t>(h.periodic));
+      h5::write_attr(g, "Comoving", static_cast<std::int64_t>(h.comoving));
+      h5::write_attr(g, "MeanDensity", h.mean_density);
+      h5::write_attr(g, "ParentTimeStep", h.parent_dt);
+      h5::write_attr(g, "ParentSoftening", h.parent_softening);
+      h5::write_attr(g, "ParentConfiguration", h.parent_config);
+      h5::write_attr(g, "CodeVersion", code_version());
+      h5::write_attr(g, "UnitLength_in_cm", h.units.length_in_cm);
+      h5::write_attr(g, "UnitMass_in_g", h.units.mass_in_g);
+      h5::write_attr(g, "UnitVelocity_in_cm_per_s", h.units.velocity_in_cm_per_s);
+      h5::write_attr(g, "GravityConstantInternal", h.units.G);
+      h5::write_attr(g, "PhysicalUnits", static_cast<std::int64_t>(h.units.physical));
+      h5::write_attr(g, "FirstStep", static_cast<std::int64_t>(steps.front().step));
+      h5::write_attr(g, "NumSteps", static_cast<std::int64_t>(steps.size()));
+      h5::write_attr(g, "Layout",
+                     "Tidal/Acceleration [step, node, 3] float32, node = (i G + j) G + k at "
+                     "RegionLo + (i, j, k) RegionSize / (G - 1); Inflow and Ghosts: particle "
+                     "datasets concatenated over steps, step s in rows Offsets[s]..Offsets[s+1]");
+    }
+    std::vector<std::uint64_t> step_no;
+    std::vector<double> times;
+    const std::size_t g3 = static_cast<std::size_t>(h.grid) * h.grid * h.grid;
+    std::vector<float> tidal;
+    tidal.reserve(3 * g3 * steps.size());
+    for (const auto& s : steps) {
+      if (s.tidal.size() != 3 * g3)
+        throw RunError(fmt::format("{}: step {} has {} tidal values, expected {}", tmp, s.step,
+                                   s.tidal.size(), 3 * g3));
+      step_no.push_back(s.step);
+      times.push_back(s.time);
+      tidal.insert(tidal.end(), s.tidal.begin(), s.tidal.end());
+    }
+    {
+      h5::Handle st = h5::create_group(f.get(), "Steps");
+      h5::write_u64(st.get(), "Step", step_no.data(), step_no.size());
+      h5::write_doubles(st.get(), "Time", times.data(), times.size(), 1);
+      h5::Handle td = h5::create_group(f.get(), "Tidal");
+      h5::write_chunked(td.get(), "Acceleration", H5T_NATIVE_FLOAT, H5T_IEEE_F32LE, tidal.data(),
+                        {steps.size(), g3, 3}, {1, g3, 3}, kLevel);
+    }
+    write_sets(f.get(), "Inflow", steps, &BoundaryStep::inflow, &BoundaryStep::inflow_grad);
+    write_sets(f.get(), "Ghosts", steps, &BoundaryStep::ghosts, &BoundaryStep::ghost_grad);
+    h5::commit(f, tmp, final_path);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+}
+
+BoundaryHeader read_boundary_header(const std::filesystem::path& file,
+                                    std::vector<std::uint64_t>* steps, std::vector<double>* times) {
+  const std::string name = file.string();
+  h5::Handle f = h5::open_read(name);
+  if (!h5::exists(f.get(), "Header") || !h5::exists(f.get(), "Steps"))
+    throw InputError(fmt::format(
+        "{}: not a multizoom boundary file (groups /Header and /Steps expected)", name));
+  h5::Handle hd = h5::open_group(f.get(), "Header");
+  const std::string what = name + ": /Header";
+  auto num = [&](const char* a) { return h5::read_attr_doubles(hd.get(), a, what).at(0); };
+  BoundaryHeader h;
+  const auto lo = h5::read_attr_doubles(hd.get(), "RegionLo", what);
+  const auto box = h5::read_attr_doubles(hd.get(), "BoxSize", what);
+  if (lo.size() != 3 || box.size() != 3)
+    throw InputError(fmt::format("{}/RegionLo and BoxSize: 3 values each expected", what));
+  for (int d = 0; d < 3; ++d) {
+    h.lo[d] = lo[d];
+    h.box[d] = box[d];
+  }
+  h.size = num("RegionSize");
+  h.grid = static_cast<int>(num("GridNodes"));
+  h.periodic = num("Periodic") != 0;
+  h.comoving = num("Comoving") != 0;
+  h.mean_density = num("MeanDensity");
+  h.parent_dt = num("ParentTimeStep");
+  h.parent_softening = num("ParentSoftening");
+  h.parent_config = h5::read_attr_string(hd.get(), "ParentConfiguration", what);
+  h.code_version = h5::read_attr_string(hd.get(), "CodeVersion", what);
+  h.units.length_in_cm = num("UnitLength_in_cm");
+  h.units.mass_in_g = num("UnitMass_in_g");
+  h.units.velocity_in_cm_per_s = num("UnitVelocity_in_cm_per_s");
+  h.units.G = num("GravityConstantInternal");
+  h.units.physical = num("PhysicalUnits") != 0;
+  if (!(h.size > 0) || h.grid < 2 || h.grid > 1024 || !(h.mean_density >= 0))
+    throw InputError(fmt::format(
+        "{}: RegionSize {} must be positive, GridNodes {} in [2, 1024], MeanDensity {} >= 0", what,
+        h.size, h.grid, h.mean_density));
+  h5::Handle st = h5::open_group(f.get(), "Steps");
+  auto s = h5::read_u64(st.get(), "Step", name + ": /Steps");
+  auto t = h5::read_doubles(st.get(), "Time", name + ": /Steps");
+  if (s.size() != t.size() || s.empty())
+    throw InputError(
+        fmt::format("{}: /Steps/Step and Time: equal, non-zero lengths expected", name));
+  for (std::size_t i = 1; i < s.size(); ++i)
+    if (!(t[i] > t[i - 1]))
+      throw InputError(fmt::format("{}: /Steps/Time is not increasing at row {}", name, i));
+  if (steps) *steps = std::move(s);
+  if (times) *times = std::move(t);
+  return h;
+}
+
+std::vector<BoundaryStep> read_boundary_steps(const std::filesystem::path& file) {
+  std::vector<std::uint64_t> step_no;
+  std::vector<double> times;
+  const BoundaryHeader h = read_boundary_header(file, &step_no, &times);
+  const std::string name = file.string();
+  h5::Handle f = h5::open_read(name);
+  std::vector<BoundaryStep> steps(step_no.size());
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    steps[i].step = step_no[i];
+    steps[i].time = times[i];
+  }
+  if (!h5::exists(f.get(), "Tidal"))
+    throw InputError(fmt::format("{}: group /Tidal is missing", name));
+  h5::Handle td = h5::open_group(f.get(), "Tidal");
+  const auto tidal = h5::read_floats(td.get(), "Acceleration", name + ": /Tidal");
+  const std::size_t per = 3 * static_cast<std::size_t>(h.grid) * h.grid * h.grid;
+  if (tidal.size() != per * steps.size())
+    throw InputError(
+        fmt::format("{}: /Tidal/Acceleration holds {} values, expected {} ({} steps "
+                    "of {}^3 nodes x 3)",
+                    name, tidal.size(), per * steps.size(), steps.size(), h.grid));
+  for (float v : tidal)
+    if (!std::isfinite(v))
+      throw InputError(fmt::format("{}: /Tidal/Acceleration has a non-finite value", name));
+  for (std::size_t i = 0; i < steps.size(); ++i)
+    steps[i].tidal.assign(tidal.begin() + static_cast<std::ptrdiff_t>(per * i),
+                          tidal.begin() + static_cast<std::ptrdiff_t>(per * (i + 1)));
+  read_sets(f.get(), "Inflow", name, steps, &BoundaryStep::inflow, &BoundaryStep::inflow_grad);
+  read_sets(f.get(), "Ghosts", name, steps, &BoundaryStep::ghosts, &BoundaryStep::ghost_grad);
+  return steps;
+}
+
+std::vector<std::filesystem::path> list_boundary_files(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.starts_with("boundary_") && n.ends_with(".hdf5")) out.push_back(e.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace multizoom::io

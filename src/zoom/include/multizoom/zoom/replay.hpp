@@ -1,0 +1,68 @@
+#pragma once
+/// Replaying a recording in a child run confined to the zoom region (paper section 2.2.1): the
+/// recorded tidal field interpolated by cloud-in-cell in space (and linearly in time, or held
+/// from the latest record as in the paper), the inflow split to the child's mass resolution and
+/// inserted at the record times, the ghosts split likewise and replaced at every record, and the
+/// particles that leave the region removed.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "multizoom/core/particles.hpp"
+#include "multizoom/io/boundary.hpp"
+#include "multizoom/zoom/params.hpp"
+#include "multizoom/zoom/region.hpp"
+#include "multizoom/zoom/split.hpp"
+
+namespace multizoom::zoom {
+
+/// Totals of what crossed the region's boundary.
+struct FlowTotals {
+  double in_n = 0, in_mass = 0;    ///< particles (after splitting) and mass inserted
+  double out_n = 0, out_mass = 0;  ///< particles and mass removed
+};
+
+/// A recording opened for replay.
+class Replay {
+ public:
+  /// Opens the boundary files of `prm.dir`; `G` sizes the inflow dispersion. Throws InputError
+  /// naming the folder or file when there is no valid, consistent recording.
+  Replay(const ReplayParams& prm, double G);
+  /// The recording's header (region, grid, parent box).
+  const io::BoundaryHeader& header() const { return header_; }
+  /// The region.
+  const Region& region() const { return region_; }
+  /// Times of the records, increasing.
+  const std::vector<double>& times() const { return times_; }
+  /// Index of the record at time t (within tol), if any.
+  std::optional<std::size_t> record_at(double t, double tol) const;
+  /// Adds the tidal acceleration at time t to (ax, ay, az) at the n points. Throws RunError when
+  /// t lies outside the recorded times.
+  void add_tidal(double t, const double* x, const double* y, const double* z, std::size_t n,
+                 double* ax, double* ay, double* az);
+  /// The ghosts of record k split to the child's resolution.
+  Particles ghosts(std::size_t k);
+  /// Appends the inflow of record k, split to the child's resolution and moved inside the region,
+  /// to p; new IDs from next_id. Returns the number inserted.
+  std::size_t insert_inflow(std::size_t k, Particles& p, std::uint64_t& next_id,
+                            FlowTotals& totals);
+  /// Removes the particles of p outside the region (order kept); returns the number removed.
+  std::size_t remove_outside(Particles& p, FlowTotals& totals) const;
+
+ private:
+  const io::BoundaryStep& step(std::size_t k);
+  ReplayParams prm_;
+  SplitParams split_;
+  io::BoundaryHeader header_;
+  Region region_;
+  std::vector<double> times_;
+  std::vector<std::size_t> file_of_;   // record -> file
+  std::vector<std::size_t> index_in_;  // record -> index in its file
+  std::vector<std::filesystem::path> files_;
+  std::map<std::size_t, std::vector<io::BoundaryStep>> cache_;  // loaded files (at most 3)
+  std::vector<std::size_t> cache_order_;
+};
+
+}  // namespace multizoom::zoom

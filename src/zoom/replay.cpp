@@ -1,0 +1,163 @@
+#include "multizoom/zoom/replay.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "multizoom/core/error.hpp"
+#include "multizoom/core/parallel.hpp"
+
+namespace multizoom::zoom {
+
+Replay::Replay(const ReplayParams& prm, double G) : prm_(prm) {
+  files_ = io::list_boundary_files(prm.dir);
+  if (files_.empty())
+    throw InputError(
+        fmt::format("replay.dir: {}: no boundary_*.hdf5 files (run the parent with a "
+                    "record section first)",
+                    prm.dir.string()));
+  std::uint64_t last_step = 0;
+  for (std::size_t f = 0; f < files_.size(); ++f) {
+    std::vector<std::uint64_t> steps;
+    std::vector<double> times;
+    io::BoundaryHeader h = io::read_boundary_header(files_[f], &steps, &times);
+    if (f == 0) {
+      header_ = h;
+    } else if (h.lo != header_.lo || h.size != header_.size || h.grid != header_.grid) {
+      throw InputError(
+          fmt::format("{}: region or grid differs from {} (files of two recordings "
+                      "in one folder?)",
+                      files_[f].string(), files_[0].string()));
+    }
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      if (!times_.empty() && (steps[i] != last_step + 1 || !(times[i] > times_.back())))
+        throw InputError(
+            fmt::format("{}: step {} at time {} does not follow step {} at time {} "
+                        "(a missing or stale boundary file?)",
+                        files_[f].string(), steps[i], times[i], last_step, times_.back()));
+      last_step = steps[i];
+      times_.push_back(times[i]);
+      file_of_.push_back(f);
+      index_in_.push_back(i);
+    }
+  }
+  region_ = Region{header_.lo, header_.size};
+  split_.refine = prm.refine;
+  split_.dispersion = prm.inflow_dispersion;
+  split_.G = G;
+  split_.dm_density = header_.mean_density;
+  split_.seed = prm.seed;
+}
+
+std::optional<std::size_t> Replay::record_at(double t, double tol) const {
+  auto it = std::lower_bound(times_.begin(), times_.end(), t - tol);
+  if (it != times_.end() && std::abs(*it - t) <= tol)
+    return static_cast<std::size_t>(it - times_.begin());
+  return std::nullopt;
+}
+
+const io::BoundaryStep& Replay::step(std::size_t k) {
+  const std::size_t f = file_of_.at(k);
+  auto it = cache_.find(f);
+  if (it == cache_.end()) {
+    if (cache_order_.size() >= 3) {
+      cache_.erase(cache_order_.front());
+      cache_order_.erase(cache_order_.begin());
+    }
+    it = cache_.emplace(f, io::read_boundary_steps(files_[f])).first;
+    cache_order_.push_back(f);
+  }
+  return it->second.at(index_in_[k]);
+}
+
+void Replay::add_tidal(double t, const double* x, const double* y, const double* z, std::size_t n,
+                       double* ax, double* ay, double* az) {
+  const double tol = 1e-9 * std::max(1.0, std::abs(t));
+  if (t < times_.front() - tol || t > times_.back() + tol)
+    throw RunError(fmt::format("replay: time {} lies outside the recorded times [{}, {}] of {}", t,
+                               times_.front(), times_.back(), prm_.dir.string()));
+  // Records k0 (at or before t) and k1 = k0 + 1, weight w of k1.
+  std::size_t k0 = static_cast<std::size_t>(
+      std::upper_bound(times_.begin(), times_.end(), t + tol) - times_.begin());
+  k0 = k0 == 0 ? 0 : k0 - 1;
+  double w = 0;
+  if (prm_.interpolation == TimeInterpolation::Linear && k0 + 1 < times_.size())
+    w = std::clamp((t - times_[k0]) / (times_[k0 + 1] - times_[k0]), 0.0, 1.0);
+  const float* f0 = step(k0).tidal.data();
+  const float* f1 = w > 0 ? step(k0 + 1).tidal.data() : nullptr;
+  const int g = header_.grid;
+  const Region r = region_;
+  const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
+  const auto interp = prm_.cubic ? interpolate_cubic_add : interpolate_add;
+#pragma omp parallel for schedule(static) if (sn > kParallelThreshold)
+  for (std::ptrdiff_t i = 0; i < sn; ++i) {
+    double a[3] = {0, 0, 0};
+    interp(f0, g, r, x[i], y[i], z[i], 1.0 - w, a);
+    if (f1) interp(f1, g, r, x[i], y[i], z[i], w, a);
+    ax[i] += a[0];
+    ay[i] += a[1];
+    az[i] += a[2];
+  }
+}
+
+Particles Replay::ghosts(std::size_t k) {
+  const auto& s = step(k);
+  // Ghost children get IDs of their own range (they are never written to snapshots); the same
+  // stream at every record keeps each ghost's children in the same arrangement.
+  std::uint64_t gid = std::uint64_t{1} << 62;
+  return split_particles(s.ghosts, s.ghost_grad, split_, 0, false, gid);
+}
+
+std::size_t Replay::insert_inflow(std::size_t k, Particles& p, std::uint64_t& next_id,
+                                  FlowTotals& totals) {
+  const auto& s = step(k);
+  if (s.inflow.size() == 0) return 0;
+  Particles add = split_particles(s.inflow, s.inflow_grad, split_, s.step, true, next_id);
+  // Children spread beyond the faces are put back just inside.
+  for (std::size_t i = 0; i < add.size(); ++i) {
+    double* c[3] = {&add.x[i], &add.y[i], &add.z[i]};
+    for (int d = 0; d < 3; ++d) {
+      const double lo = region_.lo[d], hi = region_.lo[d] + region_.size;
+      const double eps = 1e-9 * region_.size;
+      *c[d] = std::clamp(*c[d], lo + eps, hi - eps);
+    }
+    totals.in_mass += add.mass[i];
+  }
+  totals.in_n += static_cast<double>(add.size());
+  const std::size_t n0 = p.size();
+  p.resize(n0 + add.size());
+  for (std::size_t i = 0; i < add.size(); ++i) {
+    for (const auto& f : kDoubleFields) (p.*f.member)[n0 + i] = (add.*f.member)[i];
+    p.id[n0 + i] = add.id[i];
+    p.parent_id[n0 + i] = add.parent_id[i];
+    p.type[n0 + i] = add.type[i];
+    p.phase[n0 + i] = add.phase[i];
+  }
+  return add.size();
+}
+
+std::size_t Replay::remove_outside(Particles& p, FlowTotals& totals) const {
+  std::size_t w = 0;
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!region_.contains(p.x[i], p.y[i], p.z[i])) {
+      totals.out_n += 1;
+      totals.out_mass += p.mass[i];
+      continue;
+    }
+    if (w != i) {
+      for (const auto& f : kDoubleFields) (p.*f.member)[w] = (p.*f.member)[i];
+      p.id[w] = p.id[i];
+      p.parent_id[w] = p.parent_id[i];
+      p.type[w] = p.type[i];
+      p.phase[w] = p.phase[i];
+    }
+    ++w;
+  }
+  const std::size_t removed = n - w;
+  if (removed > 0) p.resize(w);
+  return removed;
+}
+
+}  // namespace multizoom::zoom
