@@ -42,17 +42,16 @@ void write_sets(hid_t file, const char* group, std::span<const BoundaryStep> ste
   std::vector<std::uint64_t> offsets{0};
   for (const auto& s : steps) {
     const Particles& p = s.*set;
-    const auto& gr = s.*grad;
-    if (gr.size() != 6 * p.size())
+    if (grad && (s.*grad).size() != 6 * p.size())
       throw RunError(fmt::format("boundary step {}: {} gradients for {} particles", s.step,
-                                 gr.size() / 6, p.size()));
+                                 (s.*grad).size() / 6, p.size()));
     for (const auto& f : kDoubleFields)
       (all.*f.member).insert((all.*f.member).end(), (p.*f.member).begin(), (p.*f.member).end());
     all.id.insert(all.id.end(), p.id.begin(), p.id.end());
     all.parent_id.insert(all.parent_id.end(), p.parent_id.begin(), p.parent_id.end());
     all.type.insert(all.type.end(), p.type.begin(), p.type.end());
     all.phase.insert(all.phase.end(), p.phase.begin(), p.phase.end());
-    grads.insert(grads.end(), gr.begin(), gr.end());
+    if (grad) grads.insert(grads.end(), (s.*grad).begin(), (s.*grad).end());
     offsets.push_back(offsets.back() + p.size());
   }
   h5::Handle g = h5::create_group(file, group);
@@ -73,8 +72,9 @@ void write_sets(hid_t file, const char* group, std::span<const BoundaryStep> ste
   write_vec1(g.get(), "ParentIDs", all.parent_id, H5T_NATIVE_UINT64, H5T_STD_U64LE);
   write_vec1(g.get(), "ParticleType", all.type, H5T_NATIVE_UINT8, H5T_STD_U8LE);
   write_vec1(g.get(), "Phase", all.phase, H5T_NATIVE_UINT8, H5T_STD_U8LE);
-  h5::write_chunked(g.get(), "Gradients", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, grads.data(),
-                    {all.size(), 6}, {kChunkRows, 6}, kLevel);
+  if (grad)
+    h5::write_chunked(g.get(), "Gradients", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, grads.data(),
+                      {all.size(), 6}, {kChunkRows, 6}, kLevel);
 }
 
 void read_sets(hid_t file, const char* group, const std::string& name,
@@ -100,7 +100,8 @@ void read_sets(hid_t file, const char* group, const std::string& name,
   const auto pos = vec("Coordinates", 3), vel = vec("Velocities", 3), acc = vec("Acceleration", 3),
              hacc = vec("HydroAcceleration", 3), mass = vec("Masses", 1),
              u = vec("InternalEnergy", 1), rho = vec("Density", 1),
-             hsml = vec("SmoothingLength", 1), dudt = vec("DuDt", 1), gr = vec("Gradients", 6);
+             hsml = vec("SmoothingLength", 1), dudt = vec("DuDt", 1);
+  const auto gr = grad ? vec("Gradients", 6) : std::vector<double>{};
   const auto ids = h5::read_u64(g.get(), "ParticleIDs", what);
   const auto par = h5::read_u64(g.get(), "ParentIDs", what);
   const auto type = h5::read_u8(g.get(), "ParticleType", what);
@@ -141,9 +142,10 @@ void read_sets(hid_t file, const char* group, const std::string& name,
       p.type[k] = type[i];
       p.phase[k] = phase[i];
     }
-    (steps[s].*grad)
-        .assign(gr.begin() + static_cast<std::ptrdiff_t>(6 * b),
-                gr.begin() + static_cast<std::ptrdiff_t>(6 * e));
+    if (grad)
+      (steps[s].*grad)
+          .assign(gr.begin() + static_cast<std::ptrdiff_t>(6 * b),
+                  gr.begin() + static_cast<std::ptrdiff_t>(6 * e));
   }
 }
 
@@ -172,6 +174,7 @@ void write_boundary_file(const std::filesystem::path& file, const BoundaryHeader
       h5::write_attr(g, "MeanDensity", h.mean_density);
       h5::write_attr(g, "ParentTimeStep", h.parent_dt);
       h5::write_attr(g, "ParentSoftening", h.parent_softening);
+      h5::write_attr(g, "SourceShell", h.source_shell);
       h5::write_attr(g, "ParentConfiguration", h.parent_config);
       h5::write_attr(g, "CodeVersion", code_version());
       h5::write_attr(g, "UnitLength_in_cm", h.units.length_in_cm);
@@ -209,6 +212,7 @@ void write_boundary_file(const std::filesystem::path& file, const BoundaryHeader
     }
     write_sets(f.get(), "Inflow", steps, &BoundaryStep::inflow, &BoundaryStep::inflow_grad);
     write_sets(f.get(), "Ghosts", steps, &BoundaryStep::ghosts, &BoundaryStep::ghost_grad);
+    write_sets(f.get(), "Sources", steps, &BoundaryStep::sources, nullptr);
     h5::commit(f, tmp, final_path);
   } catch (...) {
     std::error_code ec;
@@ -243,6 +247,7 @@ BoundaryHeader read_boundary_header(const std::filesystem::path& file,
   h.mean_density = num("MeanDensity");
   h.parent_dt = num("ParentTimeStep");
   h.parent_softening = num("ParentSoftening");
+  h.source_shell = num("SourceShell");
   h.parent_config = h5::read_attr_string(hd.get(), "ParentConfiguration", what);
   h.code_version = h5::read_attr_string(hd.get(), "CodeVersion", what);
   h.units.length_in_cm = num("UnitLength_in_cm");
@@ -297,6 +302,7 @@ std::vector<BoundaryStep> read_boundary_steps(const std::filesystem::path& file)
                           tidal.begin() + static_cast<std::ptrdiff_t>(per * (i + 1)));
   read_sets(f.get(), "Inflow", name, steps, &BoundaryStep::inflow, &BoundaryStep::inflow_grad);
   read_sets(f.get(), "Ghosts", name, steps, &BoundaryStep::ghosts, &BoundaryStep::ghost_grad);
+  read_sets(f.get(), "Sources", name, steps, &BoundaryStep::sources, nullptr);
   return steps;
 }
 

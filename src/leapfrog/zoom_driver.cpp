@@ -38,7 +38,10 @@ ZoomDriver::ZoomDriver(const RunConfig& c, const gravity::Solver& solver,
                        const std::string& config_yaml)
     : c_(c) {
   if (c.replay.enabled) {
-    replay_ = std::make_unique<zoom::Replay>(c.replay, c.units.G);
+    gravity::Params gp = c.gravity;
+    gp.G = c.units.G;
+    if (c.periodic) gp.box = box[0];
+    replay_ = std::make_unique<zoom::Replay>(c.replay, gp);
     const auto& h = replay_->header();
     const auto& t = replay_->times();
     const double tol = 1e-9 * std::max(1.0, std::abs(c.t_begin));
@@ -82,8 +85,12 @@ ZoomDriver::ZoomDriver(const RunConfig& c, const gravity::Solver& solver,
     const zoom::Region region = zoom::Region::centred(c.record.center, c.record.size);
     h.mean_density =
         replay_ ? replay_->header().mean_density : mean_density(p, box, c.periodic, &region);
-    recorder_ = std::make_unique<zoom::Recorder>(c.record, h, c.out_dir / "boundary", solver,
-                                                 c.hydro.density.kernel, per, p.size());
+    try {
+      recorder_ = std::make_unique<zoom::Recorder>(c.record, h, c.out_dir / "boundary", solver,
+                                                   c.hydro.density.kernel, per, p.size());
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}: {}", c.origin, e.what()));
+    }
     if (replay_) {
       const auto& r = recorder_->region();
       const auto& outer = replay_->region();
@@ -155,8 +162,8 @@ void ZoomDriver::resume(const Particles& p, const io::RunState& s) {
 
 void ZoomDriver::add_tidal(double t, Particles& p) {
   if (replay_)
-    replay_->add_tidal(t, p.x.data(), p.y.data(), p.z.data(), p.size(), p.ax.data(), p.ay.data(),
-                       p.az.data());
+    replay_->add_external(t, p.x.data(), p.y.data(), p.z.data(), p.size(), p.ax.data(), p.ay.data(),
+                          p.az.data());
 }
 
 void ZoomDriver::after_drift(Particles& p) {
@@ -185,7 +192,7 @@ void ZoomDriver::after_step(std::uint64_t step, double t, Particles& p, Particle
     if (replay_)
       ext = [this](double tt, const double* x, const double* y, const double* z, std::size_t n,
                    double* ax, double* ay,
-                   double* az) { replay_->add_tidal(tt, x, y, z, n, ax, ay, az); };
+                   double* az) { replay_->add_external(tt, x, y, z, n, ax, ay, az); };
     step_inflow_recorded_ = recorder_->record(step, t, p, ext).inflow;
   }
   log_row(step, t, p.size(), ghosts.size());
@@ -197,7 +204,7 @@ void ZoomDriver::record_initial(double t, const Particles& p) {
   if (replay_)
     ext = [this](double tt, const double* x, const double* y, const double* z, std::size_t n,
                  double* ax, double* ay,
-                 double* az) { replay_->add_tidal(tt, x, y, z, n, ax, ay, az); };
+                 double* az) { replay_->add_external(tt, x, y, z, n, ax, ay, az); };
   recorder_->record(0, t, p, ext);
 }
 

@@ -25,6 +25,11 @@ config::Section record_schema() {
   s.keys.push_back(key("ghost_margin", Kind::Double, "1.0",
                        "ghosts: gas outside the region within margin times its support H", 0.0,
                        10.0, true));
+  s.keys.push_back(key("source_shell", Kind::Double, "2.0",
+                       "near sources: particles outside within this many grid spacings of the "
+                       "region are recorded as particles, their gravity computed directly by the "
+                       "child, not on the grid (0: all on the grid, the paper)",
+                       0.0, 64.0));
   return s;
 }
 
@@ -75,6 +80,7 @@ RecordParams parse_record(const YAML::Node& s, const std::string& origin) {
         fmt::format("{}: record.grid: 1 node cannot be interpolated (0 or >= 2)", origin));
   r.flush_steps = s["flush_steps"].as<std::int64_t>();
   r.ghost_margin = s["ghost_margin"].as<double>();
+  r.source_shell = s["source_shell"].as<double>();
   return r;
 }
 

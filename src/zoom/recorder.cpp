@@ -49,6 +49,7 @@ Recorder::Recorder(const RecordParams& prm, io::BoundaryHeader header, std::file
     g = std::clamp(static_cast<int>(std::lround(region_.size / spacing)) + 1, 2, 128);
   }
   header_.grid = g;
+  header_.source_shell = prm.source_shell * region_.size / (g - 1);
   const std::size_t g3 = static_cast<std::size_t>(g) * g * g;
   nx_.resize(g3);
   ny_.resize(g3);
@@ -112,10 +113,14 @@ RecordStats Recorder::record(std::uint64_t step, double time, const Particles& p
   sm_.clear();
   std::vector<std::size_t> inflow;
   std::vector<std::uint64_t> now_inside;
+  std::vector<std::size_t> near;
   for (std::size_t i = 0; i < n; ++i) {
     if (region_.contains(p.x[i], p.y[i], p.z[i])) {
       now_inside.push_back(p.id[i]);
       if (!std::binary_search(inside_ids_.begin(), inside_ids_.end(), p.id[i])) inflow.push_back(i);
+    } else if (header_.source_shell > 0 &&
+               periodic_distance(region_, per_, p.x[i], p.y[i], p.z[i]) < header_.source_shell) {
+      near.push_back(i);
     } else {
       sx_.push_back(p.x[i]);
       sy_.push_back(p.y[i]);
@@ -190,6 +195,7 @@ RecordStats Recorder::record(std::uint64_t step, double time, const Particles& p
   rec.ghost_grad.assign(grads.begin(),
                         grads.begin() + static_cast<std::ptrdiff_t>(6 * ghosts.size()));
   copy(inflow, rec.inflow);
+  copy(near, rec.sources);
   rec.inflow_grad.assign(6 * inflow.size(), 0.0);
   {
     std::size_t g = 0;

@@ -7,10 +7,14 @@
 
 #include "multizoom/core/error.hpp"
 #include "multizoom/core/parallel.hpp"
+#include "multizoom/gravity/direct.hpp"
 
 namespace multizoom::zoom {
 
-Replay::Replay(const ReplayParams& prm, double G) : prm_(prm) {
+Replay::~Replay() = default;
+
+Replay::Replay(const ReplayParams& prm, const gravity::Params& gp) : prm_(prm) {
+  const double G = gp.G;
   files_ = io::list_boundary_files(prm.dir);
   if (files_.empty())
     throw InputError(
@@ -48,6 +52,48 @@ Replay::Replay(const ReplayParams& prm, double G) : prm_(prm) {
   split_.G = G;
   split_.dm_density = header_.mean_density;
   split_.seed = prm.seed;
+  gravity::Params np = gp;
+  np.softening = header_.parent_softening;
+  np.enabled = true;
+  near_solver_ = gravity::make_solver(np);
+  if (gp.box > 0) box_ = {gp.box, gp.box, gp.box};
+}
+
+void Replay::add_external(double t, const double* x, const double* y, const double* z,
+                          std::size_t n, double* ax, double* ay, double* az) {
+  add_tidal(t, x, y, z, n, ax, ay, az);
+  if (!(header_.source_shell > 0) || n == 0) return;
+  const double tol = 1e-9 * std::max(1.0, std::abs(t));
+  std::size_t k0 = static_cast<std::size_t>(
+      std::upper_bound(times_.begin(), times_.end(), t + tol) - times_.begin());
+  k0 = k0 == 0 ? 0 : k0 - 1;
+  const Particles& s = step(k0).sources;
+  if (s.size() == 0) return;
+  // Positions drifted from the record at their recorded velocities.
+  const double dt = t - times_[k0];
+  sx_.resize(s.size());
+  sy_.resize(s.size());
+  sz_.resize(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    double q[3] = {s.x[i] + dt * s.vx[i], s.y[i] + dt * s.vy[i], s.z[i] + dt * s.vz[i]};
+    for (int d = 0; d < 3; ++d)
+      if (box_[d] > 0) q[d] -= box_[d] * std::floor(q[d] / box_[d]);
+    sx_[i] = q[0];
+    sy_[i] = q[1];
+    sz_[i] = q[2];
+  }
+  bx_.assign(n, 0.0);
+  by_.assign(n, 0.0);
+  bz_.assign(n, 0.0);
+  bp_.assign(n, 0.0);
+  gravity::Sources src{sx_.data(), sy_.data(), sz_.data(), s.mass.data(), s.size()};
+  gravity::Targets tg{x, y, z, bx_.data(), by_.data(), bz_.data(), bp_.data(), n, false, false};
+  near_solver_->compute(src, tg);
+  for (std::size_t i = 0; i < n; ++i) {
+    ax[i] += bx_[i];
+    ay[i] += by_[i];
+    az[i] += bz_[i];
+  }
 }
 
 std::optional<std::size_t> Replay::record_at(double t, double tol) const {

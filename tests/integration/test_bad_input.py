@@ -385,6 +385,39 @@ def body():
                 g["SmoothingLength"] = np.full(n, 0.1)
         return path
 
+    # --- zoom record / replay ---
+    @case("replay folder without boundary files", ["replay.dir", "no boundary_*.hdf5"])
+    def _(d):
+        os.makedirs(f"{d}/empty")
+        return ["run", std_dir(d, run_config(replay={"dir": "empty"}))]
+
+    @case("replay refine that is not a cube", ["replay.refine", "6"])
+    def _(d):
+        os.makedirs(f"{d}/b")
+        return ["run", std_dir(d, run_config(replay={"dir": "b", "refine": 6}))]
+
+    @case("unknown time interpolation", ["replay.time_interpolation", "quadratic"])
+    def _(d):
+        os.makedirs(f"{d}/b")
+        return ["run", std_dir(d, run_config(replay={"dir": "b",
+                                                     "time_interpolation": "quadratic"}))]
+
+    @case("record size without centre", ["record.center"])
+    def _(d):
+        return ["run", std_dir(d, run_config(record={"size": 0.5}))]
+
+    @case("record region outside the periodic box", ["record.center", "inside the periodic box"])
+    def _(d):
+        return ["run", std_dir(d, run_config(box={"size": 1.0, "periodic": True},
+                                             record={"center": [0.9, 0.5, 0.5], "size": 0.5}))]
+
+    @case("damaged boundary file", ["boundary_0000000000.hdf5"])
+    def _(d):
+        os.makedirs(f"{d}/b")
+        with open(f"{d}/b/boundary_0000000000.hdf5", "wb") as f:
+            f.write(b"\x89HDF\r\n\x1a\n" + b"\0" * 100)
+        return ["run", std_dir(d, run_config(replay={"dir": "b"}))]
+
     @case("ghosts file that does not exist", ["no_ghosts.hdf5"])
     def _(d):
         return ["run", std_dir(d, run_config(ghosts={"file": "no_ghosts.hdf5"}))]

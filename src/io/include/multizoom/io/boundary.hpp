@@ -26,6 +26,7 @@ struct BoundaryHeader {
   double mean_density = 0;      ///< mean matter density of the top-level box
   double parent_dt = 0;         ///< the parent's (largest) step
   double parent_softening = 0;  ///< the parent's softening length
+  double source_shell = 0;      ///< width of the near-source shell (0: none, the paper)
   std::string parent_config;    ///< the parent's configuration (YAML text)
   std::string code_version;     ///< version of the code that wrote it
   Units units;                  ///< unit system
@@ -35,10 +36,10 @@ struct BoundaryHeader {
 struct BoundaryStep {
   std::uint64_t step = 0;  ///< parent step count (0: the initial state)
   double time = 0;         ///< parent time (cosmic time in comoving runs)
-  /// Gravitational acceleration of everything outside the region (periodic images and, in a
-  /// child, its own recorded field included) at the grid nodes, minus nothing else: the child adds
-  /// its own isolated self-gravity. Node (i, j, k) (x slowest) holds 3 floats at 3 (i G^2 + j G +
-  /// k).
+  /// Gravitational acceleration of everything outside the region except the near sources
+  /// (periodic images and, in a child, its own recorded field included) at the grid nodes; the
+  /// child adds its own self-gravity and that of the near sources. Node (i, j, k) (x slowest) holds
+  /// 3 floats at 3 (i G^2 + j G + k).
   std::vector<float> tidal;
   /// Particles that entered the region since the previous record, with their accelerations
   /// (gravity in ax/ay/az, SPH in hax/hay/haz and dudt) at `time`.
@@ -49,6 +50,10 @@ struct BoundaryStep {
   Particles ghosts;
   /// SPH gradients of the ghosts: 6 per ghost, grad rho then grad u.
   std::vector<double> ghost_grad;
+  /// Near sources: every particle outside the region within source_shell of it. Their gravity is
+  /// not in `tidal`; the child computes it directly (with the parent's softening), so that the
+  /// grid holds only a field that is smooth on the grid's scale.
+  Particles sources;
 };
 
 /// File name of the boundary file whose first step is `first_step`.

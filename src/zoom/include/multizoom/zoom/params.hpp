@@ -20,6 +20,7 @@ struct RecordParams {
   int grid = 0;                    ///< tidal nodes per side (0: from the mean particle spacing)
   std::int64_t flush_steps = 64;   ///< steps per boundary file (also flushed at checkpoints)
   double ghost_margin = 1.0;       ///< ghosts: gas within margin * H of the region
+  double source_shell = 2.0;       ///< near sources: within this many grid spacings (0: off)
 };
 
 /// How the tidal field is read between records.

@@ -4,13 +4,16 @@
 /// from the latest record as in the paper), the inflow split to the child's mass resolution and
 /// inserted at the record times, the ghosts split likewise and replaced at every record, and the
 /// particles that leave the region removed.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "multizoom/core/particles.hpp"
+#include "multizoom/gravity/gravity.hpp"
 #include "multizoom/io/boundary.hpp"
 #include "multizoom/zoom/params.hpp"
 #include "multizoom/zoom/region.hpp"
@@ -27,9 +30,11 @@ struct FlowTotals {
 /// A recording opened for replay.
 class Replay {
  public:
-  /// Opens the boundary files of `prm.dir`; `G` sizes the inflow dispersion. Throws InputError
-  /// naming the folder or file when there is no valid, consistent recording.
-  Replay(const ReplayParams& prm, double G);
+  /// Opens the boundary files of `prm.dir`; `gp` (the child's gravity, its softening replaced by
+  /// the parent's) computes the near sources' gravity and G sizes the inflow dispersion. Throws
+  /// InputError naming the folder or file when there is no valid, consistent recording.
+  Replay(const ReplayParams& prm, const gravity::Params& gp);
+  ~Replay();
   /// The recording's header (region, grid, parent box).
   const io::BoundaryHeader& header() const { return header_; }
   /// The region.
@@ -42,6 +47,10 @@ class Replay {
   /// t lies outside the recorded times.
   void add_tidal(double t, const double* x, const double* y, const double* z, std::size_t n,
                  double* ax, double* ay, double* az);
+  /// Adds the tidal field and the near sources' gravity at time t (the whole field of the matter
+  /// outside the region) to (ax, ay, az) at the n points.
+  void add_external(double t, const double* x, const double* y, const double* z, std::size_t n,
+                    double* ax, double* ay, double* az);
   /// The ghosts of record k split to the child's resolution.
   Particles ghosts(std::size_t k);
   /// Appends the inflow of record k, split to the child's resolution and moved inside the region,
@@ -63,6 +72,9 @@ class Replay {
   std::vector<std::filesystem::path> files_;
   std::map<std::size_t, std::vector<io::BoundaryStep>> cache_;  // loaded files (at most 3)
   std::vector<std::size_t> cache_order_;
+  std::unique_ptr<gravity::Solver> near_solver_;          // the parent's softening
+  std::array<double, 3> box_{};                           // periodic box (0: isolated)
+  std::vector<double> sx_, sy_, sz_, bx_, by_, bz_, bp_;  // scratch of the near sources
 };
 
 }  // namespace multizoom::zoom

@@ -1,0 +1,129 @@
+#!/usr/bin/env python3
+"""Identity zoom (issue 6): gravity only, refine = 1, the child's ICs are the parent's particles
+inside the region. Particles that stay inside must follow the parent's trajectories to within the
+error of the replayed external field.
+
+Setup: the perpendicular pancake displacement (dx = -0.025 sin(6 pi x)) on a 16^3 lattice, unit
+periodic box, G = M = 1, collisionless (hydro off), Plummer softening eps = 0.05, tree + Ewald,
+theta = 0.8. The parent runs 0 < t < 1.2 (the pancakes collapse at t ~ 0.8 and particles cross
+them afterwards: more than one dynamical time 1 / sqrt(G rho) = 1) in steps of 0.02, recording the
+region [0.25, 0.75)^3. Children replay it in the same periodic box.
+
+Checks, on the particles present at t = 0 and at the end in the child (512 of 16^3 = 4096):
+1. default replay (trilinear grid of one node per mean spacing, linear time interpolation, near
+   sources within 2 grid spacings computed directly): median position difference below 0.05 eps
+   at t = 0.6 (measured 0.025 eps) and below 0.2 eps at t = 1.2, after shell crossing (measured
+   0.10 eps). The bounds leave room for the difference of the parent's and the child's tree
+   errors, which shell crossing amplifies;
+2. the paper's replay (every outside particle on the grid, no near sources) is worse: the near
+   sources reduce the median difference by more than 2 (measured 0.60 eps, 6x);
+3. a parent with 4 times the child's step: linear time interpolation of the tidal field follows a
+   fine full-box run more closely than holding the latest record (the paper's mode) by more
+   than 10% (measured 0.063 vs 0.080 eps, 22%);
+4. mass bookkeeping: particles inside at the end = initial + inserted - removed (zoom.csv), and
+   the inserted particles keep their parent IDs (refine = 1).
+"""
+
+import csv
+import os
+
+import h5py
+import numpy as np
+
+import common as c
+
+EPS = 0.05
+LATTICE = 16
+
+
+def positions(path):
+    with h5py.File(path, "r") as f:
+        g = f["PartType0"]
+        return dict(zip(g["ParticleIDs"][:].tolist(), g["Coordinates"][:]))
+
+
+def median_difference(parent_dir, child_dir, snap):
+    p = positions(os.path.join(parent_dir, snap))
+    c0 = positions(os.path.join(child_dir, "snapshot_0000.hdf5"))
+    ce = positions(os.path.join(child_dir, snap))
+    ids = [i for i in c0 if i in ce]
+    c.check(len(ids) > 100, f"{child_dir}: only {len(ids)} particles stayed inside")
+    d = np.array([np.linalg.norm(ce[i] - p[i]) for i in ids])
+    return float(np.median(d)), float(np.percentile(d, 90)), len(ids)
+
+
+def main():
+    exe, _, scratch = c.args()
+    c.run_ok([exe, "ic", "pancake",
+              c.write_config(os.path.join(scratch, "ic.yaml"),
+                             {"pancake": {"case": "perpendicular", "lattice": LATTICE},
+                              "output": {"file": "ics.hdf5"}})], quiet=True)
+    common = {"ics": {"file": "ics.hdf5"}, "box": {"periodic": True},
+              "gravity": {"softening": EPS}, "hydro": {"enabled": False}}
+
+    def run(name, dt, extra):
+        cfg = dict(common)
+        cfg["time"] = {"begin": 0.0, "end": 1.2, "dt": dt}
+        cfg["output"] = {"dir": name, "times": [0.0, 0.6, 1.2]}
+        cfg.update(extra)
+        r = c.run_ok([exe, "run", c.write_config(os.path.join(scratch, name + ".yaml"), cfg)],
+                     env={"OMP_NUM_THREADS": "2", "OMP_WAIT_POLICY": "passive"}, quiet=True)
+        return os.path.join(scratch, name), r
+
+    parent, _ = run("parent", 0.02, {"record": {"center": [0.5, 0.5, 0.5], "size": 0.5}})
+    bdir = os.path.join(parent, "boundary")
+    c.check(len(os.listdir(bdir)) >= 1, "parent wrote no boundary file")
+    child, r = run("child", 0.02, {"replay": {"dir": bdir, "refine": 1}})
+    # The paper's mode needs a recording without near sources.
+    parent0, _ = run("parent0", 0.02, {"record": {"center": [0.5, 0.5, 0.5], "size": 0.5,
+                                                  "source_shell": 0.0}})
+    paper, _ = run("paper", 0.02, {"replay": {"dir": os.path.join(parent0, "boundary"),
+                                              "refine": 1}})
+    # Time interpolation: a coarse-step parent (dt = 0.06) replayed with 4 child steps per
+    # record, against a fine full-box run with the child's step (the trajectories a perfect
+    # external field would give).
+    fine, _ = run("fine", 0.015, {})
+    coarse, _ = run("coarse", 0.06, {"record": {"center": [0.5, 0.5, 0.5], "size": 0.5}})
+    cdir = os.path.join(coarse, "boundary")
+    lin, _ = run("linear", 0.015, {"replay": {"dir": cdir, "refine": 1}})
+    hold, _ = run("hold", 0.015, {"replay": {"dir": cdir, "refine": 1,
+                                             "time_interpolation": "none"}})
+
+    snap = "snapshot_0002.hdf5"
+    m_child, p90_child, n = median_difference(parent, child, snap)
+    m_mid, _, _ = median_difference(parent, child, "snapshot_0001.hdf5")
+    m_paper, p90_paper, _ = median_difference(parent, paper, snap)
+    m_lin, _, _ = median_difference(fine, lin, snap)
+    m_hold, _, _ = median_difference(fine, hold, snap)
+    print(f"identity zoom, {n} particles inside throughout, eps = {EPS}:")
+    print(f"  default (near sources, CIC grid): median |dx| = {m_mid / EPS:.3g} eps at t = 0.6, "
+          f"{m_child / EPS:.3g} eps at t = 1.2 (90th percentile {p90_child / EPS:.3g} eps)")
+    print(f"  paper's (all outside matter on the grid): median {m_paper / EPS:.3g} eps at t = 1.2, "
+          f"90th percentile {p90_paper / EPS:.3g} eps")
+    print(f"  4 child steps per parent step, against the fine full-box run: linear time "
+          f"interpolation {m_lin / EPS:.3g} eps, latest record (paper) {m_hold / EPS:.3g} eps")
+    c.check(m_mid < 0.05 * EPS, f"median position difference at t = 0.6 {m_mid} >= 0.05 eps")
+    c.check(m_child < 0.2 * EPS, f"median position difference at t = 1.2 {m_child} >= 0.2 eps")
+    c.check(m_paper > 2 * m_child,
+            f"near sources should reduce the error more than 2x: {m_paper} vs {m_child}")
+    c.check(m_lin < 0.9 * m_hold,
+            f"linear time interpolation ({m_lin}) not 10% better than none ({m_hold})")
+
+    # Bookkeeping from zoom.csv.
+    with open(os.path.join(child, "zoom.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    c0 = positions(os.path.join(child, "snapshot_0000.hdf5"))
+    ce = positions(os.path.join(child, snap))
+    inserted = sum(int(r["inserted"]) for r in rows)
+    removed = sum(int(r["removed"]) for r in rows)
+    c.check(len(ce) == len(c0) + inserted - removed,
+            f"{len(ce)} particles at the end != {len(c0)} + {inserted} - {removed}")
+    c.check(int(rows[-1]["particles"]) == len(ce), "zoom.csv particle count differs from snapshot")
+    pend = positions(os.path.join(parent, snap))
+    c.check(all(i in pend for i in ce), "refine = 1: every child particle keeps a parent ID")
+    print(f"  bookkeeping: {len(c0)} + {inserted} inserted - {removed} removed = {len(ce)}")
+    print("identity zoom: PASS")
+
+
+if __name__ == "__main__":
+    main()
