@@ -21,7 +21,9 @@ Checks, on the particles present at t = 0 and at the end in the child (512 of 16
    fine full-box run more closely than holding the latest record (the paper's mode) by more
    than 10% (measured 0.063 vs 0.080 eps, 22%);
 4. mass bookkeeping: particles inside at the end = initial + inserted - removed (zoom.csv), and
-   the inserted particles keep their parent IDs (refine = 1).
+   the inserted particles keep their parent IDs (refine = 1);
+5. a recording parent and a replaying child stopped at t = 0.6 and restarted end bit for bit
+   where the unbroken runs end (records, positions, IDs, zoom.csv).
 """
 
 import csv
@@ -122,6 +124,43 @@ def main():
     pend = positions(os.path.join(parent, snap))
     c.check(all(i in pend for i in ce), "refine = 1: every child particle keeps a parent ID")
     print(f"  bookkeeping: {len(c0)} + {inserted} inserted - {removed} removed = {len(ce)}")
+
+    # Restarts: a recording parent and a replaying child stopped at t = 0.6 and restarted end
+    # bit for bit where the unbroken runs end (boundary records, positions, IDs, zoom.csv).
+    env = {"OMP_NUM_THREADS": "2", "OMP_WAIT_POLICY": "passive"}
+    for name, ref, extra in [("parent_r", parent, {"record": {"center": [0.5, 0.5, 0.5],
+                                                               "size": 0.5}}),
+                             ("child_r", child, {"replay": {"dir": bdir, "refine": 1}})]:
+        cfg = dict(common)
+        cfg["time"] = {"begin": 0.0, "end": 0.6, "dt": 0.02}
+        cfg["output"] = {"dir": name, "times": [0.0, 0.6, 1.2]}
+        cfg.update(extra)
+        c.run_ok([exe, "run", c.write_config(os.path.join(scratch, name + ".yaml"), cfg)],
+                 env=env, quiet=True)
+        out = os.path.join(scratch, name)
+        c.run_ok([exe, "run", "--restart", out, "--set", "time.end=1.2"], env=env, quiet=True)
+        a, b = positions(os.path.join(ref, snap)), positions(os.path.join(out, snap))
+        c.check(sorted(a) == sorted(b) and all(np.array_equal(a[i], b[i]) for i in a),
+                f"{name}: restarted run differs from the unbroken one")
+        with open(os.path.join(ref, "zoom.csv")) as f1, open(os.path.join(out, "zoom.csv")) as f2:
+            rows1 = [r.split(",")[:7] for r in f1.read().split()]
+            rows2 = [r.split(",")[:7] for r in f2.read().split()]
+        c.check(rows1 == rows2, f"{name}: zoom.csv differs after the restart")
+    recs = {}
+    for d in (parent, os.path.join(scratch, "parent_r")):
+        r = {}
+        for fn in sorted(os.listdir(os.path.join(d, "boundary"))):
+            with h5py.File(os.path.join(d, "boundary", fn), "r") as f:
+                off = f["Inflow/Offsets"][:]
+                for k, st in enumerate(f["Steps/Step"][:]):
+                    r[int(st)] = (f["Tidal/Acceleration"][k],
+                                  f["Inflow/ParticleIDs"][off[k]:off[k + 1]])
+        recs[d] = r
+    a, b = recs.values()
+    c.check(sorted(a) == sorted(b) and all(np.array_equal(a[s][0], b[s][0]) and
+                                           np.array_equal(a[s][1], b[s][1]) for s in a),
+            "the restarted recording differs from the unbroken one")
+    print(f"  restarts at t = 0.6: parent recording ({len(a)} records) and child replay bit for bit")
     print("identity zoom: PASS")
 
 
