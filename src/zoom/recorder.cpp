@@ -42,11 +42,14 @@ Recorder::Recorder(const RecordParams& prm, io::BoundaryHeader header, std::file
   header_.size = region_.size;
   int g = prm.grid;
   if (g == 0) {
-    // One node per mean particle spacing of the run.
+    // One node per two mean particle spacings of the run: with the near sources computed
+    // directly, the grid carries only the field of matter at least 2 grid spacings away, which
+    // this resolves as well as one node per spacing does (docs/multizoom.md) at 1/8 the cost.
     const double vol =
         per.box[0] > 0 ? per.box[0] * per.box[1] * per.box[2] : std::pow(region_.size, 3);
     const double spacing = std::cbrt(vol / std::max<std::size_t>(1, n_particles));
-    g = std::clamp(static_cast<int>(std::lround(region_.size / spacing)) + 1, 2, 128);
+    const double per_node = prm.source_shell > 0 ? 2.0 : 1.0;
+    g = std::clamp(static_cast<int>(std::lround(region_.size / (per_node * spacing))) + 1, 2, 128);
   }
   header_.grid = g;
   header_.source_shell = prm.source_shell * region_.size / (g - 1);

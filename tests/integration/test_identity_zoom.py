@@ -10,16 +10,16 @@ them afterwards: more than one dynamical time 1 / sqrt(G rho) = 1) in steps of 0
 region [0.25, 0.75)^3. Children replay it in the same periodic box.
 
 Checks, on the particles present at t = 0 and at the end in the child (512 of 16^3 = 4096):
-1. default replay (trilinear grid of one node per mean spacing, linear time interpolation, near
+1. default replay (trilinear grid of one node per two mean spacings, linear time interpolation, near
    sources within 2 grid spacings computed directly): median position difference below 0.05 eps
-   at t = 0.6 (measured 0.025 eps) and below 0.2 eps at t = 1.2, after shell crossing (measured
-   0.10 eps). The bounds leave room for the difference of the parent's and the child's tree
+   at t = 0.6 (measured 0.020 eps) and below 0.2 eps at t = 1.2, after shell crossing (measured
+   0.093 eps). The bounds leave room for the difference of the parent's and the child's tree
    errors, which shell crossing amplifies;
 2. the paper's replay (every outside particle on the grid, no near sources) is worse: the near
    sources reduce the median difference by more than 2 (measured 0.60 eps, 6x);
-3. a parent with 4 times the child's step: linear time interpolation of the tidal field follows a
-   fine full-box run more closely than holding the latest record (the paper's mode) by more
-   than 10% (measured 0.063 vs 0.080 eps, 22%);
+3. a recording every 4 child steps: linear time interpolation of the tidal field follows the
+   child of a recording made at every child step at least twice as closely as holding the
+   latest record (the paper's mode) does (measured 0.0037 vs 0.020 eps at t = 1.2);
 4. mass bookkeeping: particles inside at the end = initial + inserted - removed (zoom.csv), and
    the inserted particles keep their parent IDs (refine = 1);
 5. a recording parent and a replaying child stopped at t = 0.6 and restarted end bit for bit
@@ -81,11 +81,15 @@ def main():
                                                   "source_shell": 0.0}})
     paper, _ = run("paper", 0.02, {"replay": {"dir": os.path.join(parent0, "boundary"),
                                               "refine": 1}})
-    # Time interpolation: a coarse-step parent (dt = 0.06) replayed with 4 child steps per
-    # record, against a fine full-box run with the child's step (the trajectories a perfect
-    # external field would give).
-    fine, _ = run("fine", 0.015, {})
-    coarse, _ = run("coarse", 0.06, {"record": {"center": [0.5, 0.5, 0.5], "size": 0.5}})
+    # Time interpolation: the same children (step 0.015) replaying a coarse recording (parent step
+    # 0.06, 4 child steps per record) and a fine one (parent step 0.015); a fine grid (17^3) in
+    # both, so that the spatial interpolation error is small and the same. Linear interpolation
+    # in time must follow the fine-recording child more closely than holding the latest record.
+    grid17 = {"center": [0.5, 0.5, 0.5], "size": 0.5, "grid": 17}
+    coarse, _ = run("coarse", 0.06, {"record": grid17})
+    finerec, _ = run("finerec", 0.015, {"record": grid17})
+    fine, _ = run("fine_child", 0.015,
+                  {"replay": {"dir": os.path.join(finerec, "boundary"), "refine": 1}})
     cdir = os.path.join(coarse, "boundary")
     lin, _ = run("linear", 0.015, {"replay": {"dir": cdir, "refine": 1}})
     hold, _ = run("hold", 0.015, {"replay": {"dir": cdir, "refine": 1,
@@ -102,14 +106,14 @@ def main():
           f"{m_child / EPS:.3g} eps at t = 1.2 (90th percentile {p90_child / EPS:.3g} eps)")
     print(f"  paper's (all outside matter on the grid): median {m_paper / EPS:.3g} eps at t = 1.2, "
           f"90th percentile {p90_paper / EPS:.3g} eps")
-    print(f"  4 child steps per parent step, against the fine full-box run: linear time "
+    print(f"  4 child steps per record, against the child of a record every step: linear time "
           f"interpolation {m_lin / EPS:.3g} eps, latest record (paper) {m_hold / EPS:.3g} eps")
     c.check(m_mid < 0.05 * EPS, f"median position difference at t = 0.6 {m_mid} >= 0.05 eps")
     c.check(m_child < 0.2 * EPS, f"median position difference at t = 1.2 {m_child} >= 0.2 eps")
     c.check(m_paper > 2 * m_child,
             f"near sources should reduce the error more than 2x: {m_paper} vs {m_child}")
-    c.check(m_lin < 0.9 * m_hold,
-            f"linear time interpolation ({m_lin}) not 10% better than none ({m_hold})")
+    c.check(m_lin < 0.5 * m_hold,
+            f"linear time interpolation ({m_lin}) not twice as close as none ({m_hold})")
 
     # Bookkeeping from zoom.csv.
     with open(os.path.join(child, "zoom.csv"), newline="") as f:
