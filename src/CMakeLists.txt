@@ -8,5 +8,6 @@ add_subdirectory(leapfrog)
 add_subdirectory(ics)
 add_subdirectory(cosmology)
 add_subdirectory(zoom)
+add_subdirectory(pipeline)
 
 add_subdirectory(powerspectrum)

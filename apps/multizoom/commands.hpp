@@ -12,6 +12,7 @@ Action add_run(CLI::App& app);
 Action add_accel(CLI::App& app);
 Action add_ic(CLI::App& app);
 Action add_info(CLI::App& app);
+Action add_zoom(CLI::App& app);
 
 // Sets the OpenMP thread count (0: leave OpenMP's default).
 void set_threads(long long n);

@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   reg(app::add_run);
   reg(app::add_accel);
   reg(app::add_ic);
+  reg(app::add_zoom);
   reg(app::add_info);
   // CLI11 reports an unknown subcommand only as "A subcommand is required": name it instead.
   if (argc > 1 && argv[1][0] != '-') {

@@ -52,6 +52,8 @@ multizoom_integration_test(cosmo_ics)
 multizoom_integration_test(linear_growth TIMEOUT 900)
 multizoom_integration_test(zeldovich_pancake TIMEOUT 900)
 multizoom_integration_test(identity_zoom TIMEOUT 900)
+# `multizoom zoom`: two levels of a 12^3 tilted pancake, split ICs, summary, resume (~15 s).
+multizoom_integration_test(zoom_pipeline TIMEOUT 900)
 
 # Issue 4 acceptance problems. The acceptance runs at full size are `long` (Sedov 40^3 to t = 0.05:
 # ~2 min; Evrard 2e4 particles to t = 3: ~10-25 min on two shared cores); the quick variants (a 24^3

@@ -572,6 +572,67 @@ def body():
         cfg = run_config(hydro={"energy_equation": "sideways"})
         return ["run", std_dir(d, cfg)]
 
+    # --- zoom pipelines (multizoom zoom): refused before any level runs ---
+    def pipeline(d, text):
+        std_dir(d, run_config(box={"size": 1.0, "periodic": False}))
+        with open(f"{d}/pipe.yaml", "w") as f:
+            f.write(text)
+        return ["zoom", f"{d}/pipe.yaml"]
+
+    LEVEL2 = "  - {config: run.yaml, region: {center: [0.5, 0.5, 0.5], size: 0.5}"
+
+    @case("pipeline without levels", ["pipe.yaml", "levels"])
+    def _(d):
+        return pipeline(d, "stages: []\n")
+
+    @case("pipeline with a misspelt level key", ["pipe.yaml", "levels[1].refin", "'refine'"])
+    def _(d):
+        return pipeline(d, "levels:\n  - {config: run.yaml}\n" + LEVEL2 + ", refin: 8}\n")
+
+    @case("pipeline level without region", ["pipe.yaml", "levels[1].region"])
+    def _(d):
+        return pipeline(d, "levels:\n  - {config: run.yaml}\n  - {config: run.yaml}\n")
+
+    @case("pipeline region of negative size", ["pipe.yaml", "levels[1].region.size"])
+    def _(d):
+        return pipeline(d, "levels:\n  - {config: run.yaml}\n"
+                        "  - {config: run.yaml, region: {center: 0.5, size: -0.5}}\n")
+
+    @case("pipeline refine not a cube", ["pipe.yaml", "levels[1].refine", "cube"])
+    def _(d):
+        return pipeline(d, "levels:\n  - {config: run.yaml}\n" + LEVEL2 + ", refine: 4}\n")
+
+    @case("pipeline ics file missing", ["pipe.yaml", "levels[1].ics", "nothere.hdf5"])
+    def _(d):
+        return pipeline(d, "levels:\n  - {config: run.yaml}\n" + LEVEL2 +
+                        ", ics: nothere.hdf5}\n")
+
+    @case("pipeline level config missing", ["pipe.yaml", "levels[0].config", "nope.yaml"])
+    def _(d):
+        return pipeline(d, "levels:\n  - {config: nope.yaml}\n")
+
+    @case("pipeline region on the first level", ["pipe.yaml", "levels[0].region"])
+    def _(d):
+        return pipeline(d, "levels:\n" + LEVEL2 + "}\n")
+
+    @case("pipeline dt_ratio not 1/n", ["pipe.yaml", "levels[1].dt_ratio"])
+    def _(d):
+        return pipeline(d, "levels:\n  - {config: run.yaml}\n" + LEVEL2 + ", dt_ratio: 0.4}\n")
+
+    @case("pipeline region outside the previous one", ["pipe.yaml", "levels[2].region", "inside"])
+    def _(d):
+        return pipeline(d, "levels:\n  - {config: run.yaml}\n" + LEVEL2 + "}\n"
+                        "  - {config: run.yaml, region: {center: [0.8, 0.5, 0.5], size: 0.2}}\n")
+
+    @case("pipeline levels sharing an output dir", ["pipe.yaml", "output.dir"])
+    def _(d):
+        return pipeline(d, "levels:\n  - {config: run.yaml}\n" + LEVEL2 + "}\n")
+
+    @case("pipeline override of an unknown key", ["run.yaml", "levels[1]", "gravity.softning"])
+    def _(d):
+        return pipeline(d, "levels:\n  - {config: run.yaml}\n" + LEVEL2 +
+                        ", set: [gravity.softning=0.1, output.dir=out2]}\n")
+
     failures = []
     for i, (name, setup, expected) in enumerate(cases):
         d = f"{scratch}/case{i:02d}"
