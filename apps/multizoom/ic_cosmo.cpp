@@ -1,12 +1,91 @@
 // `multizoom ic cosmo`: Zel'dovich initial conditions for a cosmological box.
+#include <fmt/format.h>
+
+#include <cmath>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "ic_kinds.hpp"
 #include "multizoom/core/error.hpp"
 #include "multizoom/cosmology/params.hpp"
 #include "multizoom/ics/cosmo_ics.hpp"
+#include "multizoom/io/snapshot.hpp"
 
 namespace multizoom::app {
+
+namespace {
+
+// The attributes of /Displacement (docs/ics.md, "Multi-level ICs").
+const std::vector<std::string> kGridAttributes = {
+    "Level", "N", "Cells", "Spacing", "Origin", "BoxSize", "Periodic", "Sigma8", "SpectralIndex"};
+
+io::ExtraGroup grid_group(const ics::DisplacementGrid& g, const ics::CosmoIcParams& p) {
+  io::ExtraGroup e;
+  e.group = "Displacement";
+  e.dataset = "Grid";
+  e.rows = static_cast<std::uint64_t>(g.cells) * g.cells * g.cells;
+  e.cols = 3;
+  e.data.resize(3 * e.rows);
+  for (std::uint64_t i = 0; i < e.rows; ++i)
+    for (int a = 0; a < 3; ++a) e.data[3 * i + a] = g.psi[a][i];
+  e.attributes = {{"Level", {double(g.level)}},
+                  {"N", {double(g.n)}},
+                  {"Cells", {double(g.cells)}},
+                  {"Spacing", {g.spacing}},
+                  {"Origin", {g.origin[0], g.origin[1], g.origin[2]}},
+                  {"BoxSize", {g.box}},
+                  {"Periodic", {g.periodic ? 1.0 : 0.0}},
+                  {"Sigma8", {p.sigma_8}},
+                  {"SpectralIndex", {p.table.empty() ? p.spectral_index : NAN}}};
+  return e;
+}
+
+// The parent level's storage grid, checked against this level's configuration.
+ics::DisplacementGrid read_parent(const ics::CosmoIcParams& p, const std::string& origin) {
+  const io::ExtraGroup e = io::read_extra_group(p.parent, "Displacement", "Grid", kGridAttributes);
+  auto attr = [&](const std::string& name) -> const std::vector<double>& {
+    for (const auto& [k, v] : e.attributes)
+      if (k == name) return v;
+    throw InputError(fmt::format("{}: /Displacement attribute {} missing", p.parent, name));
+  };
+  ics::DisplacementGrid g;
+  g.level = static_cast<int>(attr("Level").at(0));
+  g.n = static_cast<int>(attr("N").at(0));
+  g.cells = static_cast<int>(attr("Cells").at(0));
+  g.spacing = attr("Spacing").at(0);
+  g.box = attr("BoxSize").at(0);
+  g.periodic = attr("Periodic").at(0) != 0;
+  const auto& o = attr("Origin");
+  if (o.size() != 3 || g.cells != 2 * g.n || g.level < 1 || !(g.spacing > 0) ||
+      e.rows != static_cast<std::uint64_t>(g.cells) * g.cells * g.cells || e.cols != 3)
+    throw InputError(
+        fmt::format("{}: /Displacement: inconsistent Grid shape or attributes "
+                    "(Level, N, Cells, Spacing, Origin)",
+                    p.parent));
+  g.origin = {o[0], o[1], o[2]};
+  auto mismatch = [&](const char* key, double mine, double theirs) {
+    if (std::abs(mine - theirs) > 1e-12 * std::max(std::abs(mine), std::abs(theirs)))
+      throw InputError(
+          fmt::format("{}: cosmo_ics.{}: {:g} differs from the parent level's {:g} "
+                      "({}: every level has the same {})",
+                      origin, key, mine, theirs, p.parent, key));
+  };
+  mismatch("n", p.n, g.n);
+  mismatch("box", p.box, g.box);
+  mismatch("sigma_8", p.sigma_8, attr("Sigma8").at(0));
+  const double si = attr("SpectralIndex").at(0);
+  if (p.table.empty() == std::isnan(si))
+    throw InputError(fmt::format("{}: cosmo_ics.table: the parent level ({}) was made with {}",
+                                 origin, p.parent, std::isnan(si) ? "a table" : "a power law"));
+  if (p.table.empty()) mismatch("spectral_index", p.spectral_index, si);
+  for (int a = 0; a < 3; ++a) g.psi[a].resize(e.rows);
+  for (std::uint64_t i = 0; i < e.rows; ++i)
+    for (int a = 0; a < 3; ++a) g.psi[a][i] = e.data[3 * i + a];
+  return g;
+}
+
+}  // namespace
 
 IcKind ic_cosmo() {
   IcKind k;
@@ -24,7 +103,12 @@ IcKind ic_cosmo() {
     section["enabled"] = true;
     const cosmology::Params c = cosmology::parse(section, units, origin);
     IcResult r;
-    r.particles = ics::make_cosmo_ics(p, c, units);
+    ics::DisplacementGrid parent, grid;
+    if (!p.parent.empty()) parent = read_parent(p, origin);
+    const bool keep = p.store_displacement || !p.parent.empty();
+    r.particles = ics::make_cosmo_ics(p, c, units, p.parent.empty() ? nullptr : &parent,
+                                      keep ? &grid : nullptr);
+    const int level = p.parent.empty() ? 1 : parent.level + 1;
     r.info.units = units;
     r.info.time = c.a_begin();
     r.info.redshift = c.z_begin;
@@ -43,8 +127,18 @@ IcKind ic_cosmo() {
                       {"SpectralIndex", p.spectral_index},
                       {"InitialRedshift", c.z_begin},
                       {"GasTemperature", p.temperature},
-                      {"Seed", static_cast<double>(p.seed)}};
+                      {"Seed", static_cast<double>(p.seed)},
+                      {"ZoomLevel", level}};
+    if (keep) {
+      r.info.numbers.push_back({"SubBoxOriginX", grid.origin[0]});
+      r.info.numbers.push_back({"SubBoxOriginY", grid.origin[1]});
+      r.info.numbers.push_back({"SubBoxOriginZ", grid.origin[2]});
+      r.info.numbers.push_back({"SubBoxSide", grid.side()});
+    }
+    if (p.store_displacement) r.info.extra.push_back(grid_group(grid, p));
     r.info.strings = {{"PowerSpectrum", p.table.empty() ? "power law" : p.table},
+                      {"ParentLevel", p.parent.empty() ? "none" : p.parent},
+                      {"LevelSeed", std::to_string(ics::level_seed(p.seed, level))},
                       {"VelocityConvention", "GADGET: Velocities = peculiar v / sqrt(a)"},
                       {"LengthUnit", "Mpc/h (comoving)"},
                       {"MassUnit", "1e10 Msun/h"}};

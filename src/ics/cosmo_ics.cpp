@@ -34,12 +34,19 @@ config::Section cosmo_ics_schema() {
        key("temperature", Kind::Double, "1000.0", "gas temperature at z_begin (K)", 0.0),
        key("mu", Kind::Double, "1.22", "mean molecular weight of the gas", 0.0, INFINITY, true),
        key("gamma", Kind::Double, "1.6666666666666667", "adiabatic index of the gas", 1.0, 10.0,
-           true)}};
+           true),
+       key("parent", Kind::String, std::nullopt,
+           "IC file of the previous zoom level (its /Displacement/Grid): make the next level"),
+       key("center", Kind::Triple, std::nullopt,
+           "centre [x, y, z] of this level's sub-box (top-level frame; with parent)"),
+       key("store_displacement", Kind::Bool, "true",
+           "write /Displacement/Grid, the displacement a next zoom level reads")}};
 }
 
 CosmoIcParams parse_cosmo_ics(const YAML::Node& s, const std::string& origin,
                               const std::string& base_dir) {
   CosmoIcParams p;
+  p.origin = origin;
   p.n = s["n"].as<int>();
   if (p.n % 2 != 0)
     throw InputError(fmt::format("{}: cosmo_ics.n: must be even, got {}", origin, p.n));
@@ -57,6 +64,23 @@ CosmoIcParams parse_cosmo_ics(const YAML::Node& s, const std::string& origin,
   p.temperature = s["temperature"].as<double>();
   p.mu = s["mu"].as<double>();
   p.gamma = s["gamma"].as<double>();
+  p.store_displacement = s["store_displacement"].as<bool>();
+  if (s["parent"]) {
+    std::filesystem::path t(s["parent"].as<std::string>());
+    if (t.is_relative()) t = std::filesystem::path(base_dir) / t;
+    p.parent = t.string();
+    if (!s["center"])
+      throw InputError(
+          fmt::format("{}: cosmo_ics.center: required with cosmo_ics.parent (the "
+                      "centre of the sub-box of the new level)",
+                      origin));
+    const YAML::Node cn = s["center"];
+    for (int a = 0; a < 3; ++a)
+      p.center[a] = cn.IsSequence() ? cn[a].as<double>() : cn.as<double>();
+  } else if (s["center"]) {
+    throw InputError(fmt::format(
+        "{}: cosmo_ics.center: only with cosmo_ics.parent (level 1 is the whole box)", origin));
+  }
   return p;
 }
 
@@ -65,20 +89,45 @@ Units gadget_cosmological_units(double h) {
   return Units::from_cgs(cosmology::kMpcCm / h, 1e10 * kMsunG / h, 1e5);
 }
 
-Particles make_cosmo_ics(const CosmoIcParams& p, const cosmology::Params& c, const Units& units) {
+Particles make_cosmo_ics(const CosmoIcParams& p, const cosmology::Params& c, const Units& units,
+                         const DisplacementGrid* parent, DisplacementGrid* grid) {
   LinearSpectrum spec = p.table.empty() ? LinearSpectrum::power_law(p.spectral_index)
                                         : LinearSpectrum::table(p.table);
   spec.normalise(p.r_8, p.sigma_8);
-  const GaussianField field = gaussian_field(
-      p.n, p.box, [&spec](double k) { return spec(k); }, p.seed);
+  auto power = [&spec](double k) { return spec(k); };
+  const int level = parent ? parent->level + 1 : 1;
+  // The level's particle spacing, sub-box corner and the displacement at its particles.
+  double cell = p.box / p.n;
+  std::array<double, 3> origin{0, 0, 0};
+  std::array<std::array<Grid, 3>, 2> psi;  // dark matter, gas
+  if (!parent && !grid) {
+    const GaussianField field = gaussian_field(p.n, p.box, power, p.seed);
+    psi[0] = displacement(field, 0.0);
+    if (p.gas) psi[1] = displacement(field, -0.5);  // gas at the cell corners
+  } else {
+    DisplacementGrid g;
+    if (!parent) {
+      g = level1_grid(gaussian_field(p.n, p.box, power, p.seed));
+    } else {
+      cell = parent->spacing;
+      origin = child_origin(*parent, p.center, p.origin + ": cosmo_ics.center");
+      // The new modes only: those at or above the parent's Nyquist wavenumber pi / (2 cell).
+      const double k_parent = std::numbers::pi / (2 * cell);
+      g = child_grid(*parent, origin,
+                     gaussian_field(p.n, p.n * cell, power, level_seed(p.seed, level), k_parent));
+    }
+    psi[0] = level_particles(g, 1);
+    if (p.gas) psi[1] = level_particles(g, 0);
+    if (grid) *grid = std::move(g);
+  }
   const cosmology::Background bg(c.densities);
   const cosmology::Growth growth(bg);
   const double a = c.a_begin();
-  const auto g = growth.at(a);
+  const auto gr = growth.at(a);
   // Peculiar velocity per unit displacement, and GADGET's snapshot velocity v / sqrt(a).
-  const double vfac = a * bg.hubble(a) * g.f / std::sqrt(a);
+  const double vfac = a * bg.hubble(a) * gr.f / std::sqrt(a);
   const double rho_crit = bg.critical_density(units.G);
-  const double cell = p.box / p.n, vcell = cell * cell * cell;
+  const double vcell = cell * cell * cell;
   const double m_gas = p.gas ? c.omega_b * rho_crit * vcell : 0.0;
   const double m_dm =
       (p.gas ? c.densities.omega_m - c.omega_b : c.densities.omega_m) * rho_crit * vcell;
@@ -96,14 +145,15 @@ Particles make_cosmo_ics(const CosmoIcParams& p, const cosmology::Params& c, con
   std::uint64_t id = 1;
   for (int species = 0; species < (p.gas ? 2 : 1); ++species) {
     const double shift = species == 0 ? 0.0 : -0.5;  // gas at the cell corners
-    const auto psi = displacement(field, shift);
+    const auto& ps = psi[species];
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = 0; j < n; ++j)
         for (std::size_t k = 0; k < n; ++k) {
           const std::size_t cidx = (i * n + j) * n + k;
-          const double q[3] = {(i + 0.5 + shift) * cell, (j + 0.5 + shift) * cell,
-                               (k + 0.5 + shift) * cell};
-          const double d[3] = {g.D * psi[0][cidx], g.D * psi[1][cidx], g.D * psi[2][cidx]};
+          const double q[3] = {origin[0] + (i + 0.5 + shift) * cell,
+                               origin[1] + (j + 0.5 + shift) * cell,
+                               origin[2] + (k + 0.5 + shift) * cell};
+          const double d[3] = {gr.D * ps[0][cidx], gr.D * ps[1][cidx], gr.D * ps[2][cidx]};
           const std::uint8_t type = species == 0 ? 1 : 0;
           out.push_back(type, id++, species == 0 ? m_dm : m_gas,
                         {wrap(q[0] + d[0]), wrap(q[1] + d[1]), wrap(q[2] + d[2])},

@@ -2,6 +2,7 @@
 
 #include <fftw3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -56,7 +57,7 @@ inline int signed_index(int i, int n) {
 }  // namespace
 
 GaussianField gaussian_field(int n, double box, const std::function<double(double)>& power,
-                             std::uint64_t seed) {
+                             std::uint64_t seed, double exclude_below) {
   if (n < 2 || n % 2 != 0) throw std::invalid_argument("gaussian_field: n must be even and >= 2");
   GaussianField f;
   f.n = n;
@@ -83,7 +84,8 @@ GaussianField gaussian_field(int n, double box, const std::function<double(doubl
         auto& m = f.modes[(static_cast<std::size_t>(i) * n + j) * nh + l];
         const bool nyquist = i == n / 2 || j == n / 2 || l == n / 2;
         const double k = kf * std::sqrt(double(ki) * ki + double(kj) * kj + double(l) * l);
-        if (nyquist || k == 0) {
+        const double kmax = kf * std::max({std::abs(ki), std::abs(kj), l});
+        if (nyquist || k == 0 || kmax < exclude_below * (1 - 1e-12)) {
           m = {0.0, 0.0};
           continue;
         }
@@ -102,33 +104,38 @@ Grid density(const GaussianField& f) {
   return g;
 }
 
-std::array<Grid, 3> displacement(const GaussianField& f, double shift) {
-  const int n = f.n, nh = n / 2 + 1;
+std::array<Grid, 3> displacement(const GaussianField& f, double shift, int factor) {
+  if (factor < 1) throw std::invalid_argument("displacement: factor must be >= 1");
+  const int n = f.n, nh = n / 2 + 1, M = factor * n, mh = M / 2 + 1;
   const double kf = 2 * std::numbers::pi / f.box;
   const double inv = 1.0 / (static_cast<double>(n) * n * n);
   std::array<Grid, 3> out;
   for (int axis = 0; axis < 3; ++axis) {
-    std::vector<std::array<double, 2>> m(f.modes.size());
+    // Modes of the n^3 field placed in the (factor n)^3 layout (zero padding: the band-limited
+    // field evaluated on the finer grid).
+    std::vector<std::array<double, 2>> m(static_cast<std::size_t>(M) * M * mh, {0.0, 0.0});
+#pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j)
         for (int l = 0; l < nh; ++l) {
           const std::size_t idx = (static_cast<std::size_t>(i) * n + j) * nh + l;
-          const double kv[3] = {kf * signed_index(i, n), kf * signed_index(j, n), kf * l};
+          const int si = signed_index(i, n), sj = signed_index(j, n);
+          const double kv[3] = {kf * si, kf * sj, kf * l};
           const double k2 = kv[0] * kv[0] + kv[1] * kv[1] + kv[2] * kv[2];
-          if (k2 == 0) {
-            m[idx] = {0.0, 0.0};
-            continue;
-          }
+          if (k2 == 0) continue;
           // psi_k = i k / k^2 delta_k: (re, im) -> (-im, re) k_axis / k^2, times the shift's
           // phase e^{i k . s}.
           const double c = kv[axis] / k2;
           const double re = -c * f.modes[idx][1], im = c * f.modes[idx][0];
           const double ph = (kv[0] + kv[1] + kv[2]) * shift * f.box / n;
           const double cs = std::cos(ph), sn = std::sin(ph);
-          m[idx] = {re * cs - im * sn, re * sn + im * cs};
+          const std::size_t oi = static_cast<std::size_t>((si + M) % M),
+                            oj = static_cast<std::size_t>((sj + M) % M);
+          m[(oi * M + oj) * mh + l] = {re * cs - im * sn, re * sn + im * cs};
         }
-    out[axis] = backward(m, n);
-    for (double& v : out[axis]) v *= inv;
+    out[axis] = backward(m, M);
+#pragma omp parallel for schedule(static)
+    for (std::size_t c = 0; c < out[axis].size(); ++c) out[axis][c] *= inv;
   }
   return out;
 }

@@ -344,7 +344,38 @@ void write_snapshot(const std::filesystem::path& file, const Particles& p, const
         h5::write_doubles(g.get(), "Potential", buf.data(), n, 1);
       }
     }
+    for (const ExtraGroup& e : info.extra) {
+      h5::Handle g = h5::create_group(f, e.group);
+      h5::write_doubles(g.get(), e.dataset, e.data.data(), e.rows, e.cols);
+      for (const auto& [name, v] : e.attributes) h5::write_attr(g.get(), name, v);
+    }
   });
+}
+
+ExtraGroup read_extra_group(const std::filesystem::path& file, const std::string& group,
+                            const std::string& dataset,
+                            const std::vector<std::string>& attributes) {
+  const std::string path = file.string();
+  h5::Handle f = h5::open_read(path);
+  if (!h5::exists(f.get(), group))
+    throw InputError(fmt::format("{}: group /{} missing", path, group));
+  h5::Handle g = h5::open_group(f.get(), group);
+  ExtraGroup e;
+  e.group = group;
+  e.dataset = dataset;
+  const std::string what = fmt::format("{}: /{}/{}", path, group, dataset);
+  if (!h5::exists(g.get(), dataset)) throw InputError(what + " missing");
+  const auto shape = h5::dataset_shape(g.get(), dataset, what);
+  if (shape.size() != 2) throw InputError(what + ": expected a 2-D dataset");
+  e.rows = shape[0];
+  e.cols = shape[1];
+  e.data = h5::read_doubles(g.get(), dataset, what);
+  for (const std::string& name : attributes) {
+    const std::string aw = fmt::format("{}: /{} attribute {}", path, group, name);
+    if (!h5::has_attribute(g.get(), name)) throw InputError(aw + " missing");
+    e.attributes.push_back({name, h5::read_attr_doubles(g.get(), name, aw)});
+  }
+  return e;
 }
 
 void write_accelerations(const std::filesystem::path& file, const Particles& p,

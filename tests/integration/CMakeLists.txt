@@ -49,6 +49,8 @@ multizoom_integration_test(glass)
 multizoom_integration_test(sod ARGS 0.0078125 0.125 0.001 25 0.02 0.04 0.02 TIMEOUT 1500)
 multizoom_integration_test(sod_coarse SCRIPT sod ARGS 0.015625 0.25 0.002 12 0.026 0.052 0.028 TIMEOUT 600)
 multizoom_integration_test(cosmo_ics)
+# Multi-level Zel'dovich ICs: three 32^3 levels, numpy checks (~20 s).
+multizoom_integration_test(cosmo_multilevel)
 multizoom_integration_test(linear_growth TIMEOUT 900)
 multizoom_integration_test(zeldovich_pancake TIMEOUT 900)
 multizoom_integration_test(identity_zoom TIMEOUT 900)

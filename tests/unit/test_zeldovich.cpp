@@ -4,6 +4,7 @@
 // the input spectrum with cosmic-variance errors), and the Zel'dovich relation div psi = -delta.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -221,4 +222,54 @@ TEST(Zeldovich, ShiftedDisplacementIsTheFieldBetweenGridPoints) {
       }
   EXPECT_LT(worst, 1e-12 * amax);
   EXPECT_LT(mid, 0.1 * amax);
+}
+
+TEST(Zeldovich, RefinedDisplacementMatchesTheCoarseOneOnItsPoints) {
+  // The zero-padded (2n)^3 evaluation at (j / 2 + 1/2 + shift) dx equals the n^3 one at the
+  // points it shares (odd j with shift -1/2: the cell centres), to rounding.
+  const int n = 16;
+  const auto f = ics::gaussian_field(
+      n, 10.0, [](double k) { return 1.0 / (k * k); }, 3);
+  const auto coarse = ics::displacement(f, 0.0);
+  const auto fine = ics::displacement(f, -0.5, 2);
+  const std::size_t m = 2 * n;
+  double err = 0, scale = 0;
+  for (int a = 0; a < 3; ++a)
+    for (std::size_t i = 0; i < std::size_t(n); ++i)
+      for (std::size_t j = 0; j < std::size_t(n); ++j)
+        for (std::size_t l = 0; l < std::size_t(n); ++l) {
+          const double c = coarse[a][(i * n + j) * n + l];
+          const double v = fine[a][((2 * i + 1) * m + 2 * j + 1) * m + 2 * l + 1];
+          err = std::max(err, std::abs(v - c));
+          scale = std::max(scale, std::abs(c));
+        }
+  EXPECT_LT(err, 1e-12 * scale);
+}
+
+TEST(Zeldovich, ExcludedModesAreZeroAndTheOthersUnchanged) {
+  // exclude_below zeroes the cube max |k_i| < k_c and keeps every other mode of the realisation.
+  const int n = 16;
+  const double L = 10.0, kc = 2 * std::numbers::pi / L * 4;
+  auto P = [](double k) { return 1.0 / (k * k); };
+  const auto full = ics::gaussian_field(n, L, P, 5);
+  const auto cut = ics::gaussian_field(n, L, P, 5, kc);
+  const int nh = n / 2 + 1;
+  int zeroed = 0, kept = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int l = 0; l < nh; ++l) {
+        const int si = i <= n / 2 ? i : i - n, sj = j <= n / 2 ? j : j - n;
+        const std::size_t idx = (std::size_t(i) * n + j) * nh + l;
+        if (std::max({std::abs(si), std::abs(sj), l}) < 4) {
+          EXPECT_EQ(cut.modes[idx][0], 0.0);
+          EXPECT_EQ(cut.modes[idx][1], 0.0);
+          ++zeroed;
+        } else {
+          EXPECT_EQ(cut.modes[idx][0], full.modes[idx][0]);
+          EXPECT_EQ(cut.modes[idx][1], full.modes[idx][1]);
+          ++kept;
+        }
+      }
+  EXPECT_GT(zeroed, 0);
+  EXPECT_GT(kept, 0);
 }

@@ -8,6 +8,7 @@
 /// density per grid cell (all matter as dark matter without gas).
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -15,6 +16,7 @@
 #include "multizoom/core/particles.hpp"
 #include "multizoom/core/units.hpp"
 #include "multizoom/cosmology/params.hpp"
+#include "multizoom/ics/multilevel.hpp"
 
 namespace multizoom::ics {
 
@@ -31,6 +33,10 @@ struct CosmoIcParams {
   double temperature = 1000;   ///< gas temperature at z_begin in K
   double mu = 1.22;            ///< mean molecular weight (neutral primordial gas)
   double gamma = 5.0 / 3.0;    ///< adiabatic index for u = k T / ((gamma - 1) mu m_p)
+  std::string parent;          ///< IC file of the previous zoom level (empty: level 1)
+  std::array<double, 3> center{};  ///< centre of this level's sub-box (with `parent`)
+  bool store_displacement = true;  ///< write /Displacement/Grid for a next level
+  std::string origin;              ///< the configuration file, for messages
 };
 
 /// The `cosmo_ics` section.
@@ -44,7 +50,12 @@ CosmoIcParams parse_cosmo_ics(const YAML::Node& s, const std::string& origin,
 Units gadget_cosmological_units(double h);
 
 /// The particles (dark matter type 1 with IDs 1..n^3, gas type 0 with IDs n^3 + 1..) at
-/// a = 1 / (1 + z_begin), for the cosmology `c` in the unit system `units`.
-Particles make_cosmo_ics(const CosmoIcParams& p, const cosmology::Params& c, const Units& units);
+/// a = 1 / (1 + z_begin), for the cosmology `c` in the unit system `units`. Without `parent`
+/// this is level 1 (the periodic box); with it, the next zoom level in the sub-box centred on
+/// p.center (multilevel.hpp), positions in the top-level frame wrapped into [0, box). `grid`,
+/// when set, receives the level's storage grid (the displacement a next level reads).
+Particles make_cosmo_ics(const CosmoIcParams& p, const cosmology::Params& c, const Units& units,
+                         const DisplacementGrid* parent = nullptr,
+                         DisplacementGrid* grid = nullptr);
 
 }  // namespace multizoom::ics

@@ -23,16 +23,21 @@ struct GaussianField {
 };
 
 /// A realisation of the Gaussian field with power spectrum `power` (P(k), k in 1 / box units) on
-/// an n^3 grid over a cube of side `box`, from the white noise of `seed`.
+/// an n^3 grid over a cube of side `box`, from the white noise of `seed`. Modes whose largest
+/// component max(|k_x|, |k_y|, |k_z|) is below `exclude_below` are zeroed (the band a coarser
+/// parent level already holds, for multi-level ICs); the other modes are those of the unfiltered
+/// realisation.
 GaussianField gaussian_field(int n, double box, const std::function<double(double)>& power,
-                             std::uint64_t seed);
+                             std::uint64_t seed, double exclude_below = 0.0);
 
 /// The density contrast delta(x) of a realisation.
 Grid density(const GaussianField& f);
 
 /// The Zel'dovich displacement psi(x) of a realisation, one grid per axis, at the grid points
 /// shifted by `shift` cells along every axis (exactly, by the phase e^{i k . shift dx}: e.g. -0.5
-/// for the cell corners, where a second species sits between the first one's points).
-std::array<Grid, 3> displacement(const GaussianField& f, double shift = 0.0);
+/// for the cell corners, where a second species sits between the first one's points). With
+/// `factor` > 1 the band-limited field is evaluated exactly (zero padding) on the (factor n)^3
+/// grid of points (j / factor + 1/2 + shift) dx, j = 0 .. factor n - 1.
+std::array<Grid, 3> displacement(const GaussianField& f, double shift = 0.0, int factor = 1);
 
 }  // namespace multizoom::ics

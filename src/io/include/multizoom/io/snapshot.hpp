@@ -2,6 +2,7 @@
 /// HDF5 snapshots and initial conditions in the GADGET-4 layout (see docs/io.md): read with
 /// validation, written atomically (temporary name, then rename).
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -37,6 +38,17 @@ Snapshot read_snapshot(const std::filesystem::path& file);
 /// L (rounding of single-precision files) are wrapped to 0. Throws InputError naming the file.
 void check_inside_box(Particles& p, const std::array<double, 3>& box, const std::string& file);
 
+/// A group of its own in a snapshot file: one 2-D float64 dataset (rows x cols, row-major) and
+/// numeric attributes on the group (e.g. the multi-level ICs' /Displacement/Grid, docs/ics.md).
+struct ExtraGroup {
+  std::string group;         ///< group name under the file's root
+  std::string dataset;       ///< dataset name inside it
+  std::uint64_t rows = 0;    ///< dataset rows
+  std::uint64_t cols = 0;    ///< dataset columns
+  std::vector<double> data;  ///< rows * cols values, row-major
+  std::vector<std::pair<std::string, std::vector<double>>> attributes;  ///< group attributes
+};
+
 /// What a snapshot records besides the particles.
 struct WriteInfo {
   double time = 0.0;                   ///< simulation time (scale factor when comoving)
@@ -49,11 +61,18 @@ struct WriteInfo {
   /// Extra /Header attributes (e.g. GADGET's Omega0, OmegaLambda, HubbleParam of a cosmological
   /// run, by which yt recognises one).
   std::vector<std::pair<std::string, double>> header_numbers;
+  std::vector<ExtraGroup> extra;  ///< further groups written after the particles
 };
 
 /// Writes particles in the GADGET-4 layout: groups PartTypeN with Coordinates, Velocities,
 /// ParticleIDs, Masses (float64 / uint64). Atomic: written as FILE.tmp then renamed.
 void write_snapshot(const std::filesystem::path& file, const Particles& p, const WriteInfo& info);
+
+/// Reads `group`/`dataset` of `file` (a 2-D float64 dataset) with the named attributes of the
+/// group. Throws InputError naming the file and the missing or malformed group, dataset or
+/// attribute.
+ExtraGroup read_extra_group(const std::filesystem::path& file, const std::string& group,
+                            const std::string& dataset, const std::vector<std::string>& attributes);
 
 /// Writes the output of `multizoom accel`: per PartTypeN group, ParticleIDs, Acceleration (N x 3)
 /// and Potential (N). Atomic.
