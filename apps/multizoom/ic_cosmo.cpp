@@ -96,7 +96,19 @@ IcKind ic_cosmo() {
   };
   k.make = [](const YAML::Node& used, const std::string& origin) {
     const std::string base = std::filesystem::absolute(origin).parent_path().string();
-    const ics::CosmoIcParams p = ics::parse_cosmo_ics(used["cosmo_ics"], origin, base);
+    ics::CosmoIcParams p = ics::parse_cosmo_ics(used["cosmo_ics"], origin, base);
+    if (!p.glass.empty()) {
+      const io::Snapshot s = io::read_snapshot(p.glass);
+      const double L = s.info.box[0];
+      if (!(L > 0) || s.info.box[1] != L || s.info.box[2] != L || s.particles.size() == 0)
+        throw InputError(
+            fmt::format("{}: cosmo_ics.glass: {} has no particles or no cubic "
+                        "/Header/BoxSize",
+                        origin, p.glass));
+      for (std::size_t i = 0; i < s.particles.size(); ++i)
+        p.glass_points.push_back(
+            {s.particles.x[i] / L, s.particles.y[i] / L, s.particles.z[i] / L});
+    }
     const Units units = ics::gadget_cosmological_units(used["cosmology"]["h"].as<double>());
     // The ICs need a valid expanding model whether or not the run will integrate comoving.
     YAML::Node section = YAML::Clone(used["cosmology"]);
@@ -128,7 +140,8 @@ IcKind ic_cosmo() {
                       {"InitialRedshift", c.z_begin},
                       {"GasTemperature", p.temperature},
                       {"Seed", static_cast<double>(p.seed)},
-                      {"ZoomLevel", level}};
+                      {"ZoomLevel", level},
+                      {"GlassTiles", p.glass.empty() ? 0 : p.glass_tiles}};
     if (keep) {
       r.info.numbers.push_back({"SubBoxOriginX", grid.origin[0]});
       r.info.numbers.push_back({"SubBoxOriginY", grid.origin[1]});
@@ -138,6 +151,7 @@ IcKind ic_cosmo() {
     if (p.store_displacement) r.info.extra.push_back(grid_group(grid, p));
     r.info.strings = {{"PowerSpectrum", p.table.empty() ? "power law" : p.table},
                       {"ParentLevel", p.parent.empty() ? "none" : p.parent},
+                      {"ParticleBase", p.glass.empty() ? "grid" : p.glass},
                       {"LevelSeed", std::to_string(ics::level_seed(p.seed, level))},
                       {"VelocityConvention", "GADGET: Velocities = peculiar v / sqrt(a)"},
                       {"LengthUnit", "Mpc/h (comoving)"},

@@ -39,6 +39,10 @@ config::Section cosmo_ics_schema() {
            "IC file of the previous zoom level (its /Displacement/Grid): make the next level"),
        key("center", Kind::Triple, std::nullopt,
            "centre [x, y, z] of this level's sub-box (top-level frame; with parent)"),
+       key("glass", Kind::String, std::nullopt,
+           "glass file (e.g. from `multizoom ic glass`) tiled over the box as the unperturbed "
+           "particles instead of the grid (level 1 only)"),
+       key("glass_tiles", Kind::Int, "1", "glass tiles per side of the box", 1.0, 64.0),
        key("store_displacement", Kind::Bool, "true",
            "write /Displacement/Grid, the displacement a next zoom level reads")}};
 }
@@ -65,6 +69,15 @@ CosmoIcParams parse_cosmo_ics(const YAML::Node& s, const std::string& origin,
   p.mu = s["mu"].as<double>();
   p.gamma = s["gamma"].as<double>();
   p.store_displacement = s["store_displacement"].as<bool>();
+  p.glass_tiles = s["glass_tiles"].as<int>();
+  if (s["glass"]) {
+    std::filesystem::path t(s["glass"].as<std::string>());
+    if (t.is_relative()) t = std::filesystem::path(base_dir) / t;
+    p.glass = t.string();
+    if (s["parent"])
+      throw InputError(fmt::format(
+          "{}: cosmo_ics.glass: glass bases are for level 1 only (no cosmo_ics.parent)", origin));
+  }
   if (s["parent"]) {
     std::filesystem::path t(s["parent"].as<std::string>());
     if (t.is_relative()) t = std::filesystem::path(base_dir) / t;
@@ -89,6 +102,54 @@ Units gadget_cosmological_units(double h) {
   return Units::from_cgs(cosmology::kMpcCm / h, 1e10 * kMsunG / h, 1e5);
 }
 
+namespace {
+
+// The particles on a tiled glass: tile (a, b, c) of side L / tiles holds the glass points at
+// ((a, b, c) + u) L / tiles (dark matter, IDs tile by tile in the glass's order) and, with gas,
+// the same points shifted by half the mean spacing along every axis; psi by tricubic
+// interpolation of the level-1 storage grid.
+Particles glass_particles(const CosmoIcParams& p, const DisplacementGrid& g, double D, double vfac,
+                          double omega_m, double omega_b, double rho_crit, double u_gas) {
+  const std::size_t per_tile = p.glass_points.size();
+  const std::size_t tiles = static_cast<std::size_t>(p.glass_tiles);
+  const std::size_t count = per_tile * tiles * tiles * tiles;
+  const double side = p.box / p.glass_tiles, V = p.box * p.box * p.box;
+  const double half = 0.5 * p.box / std::cbrt(static_cast<double>(count));
+  const double m_dm = (p.gas ? omega_m - omega_b : omega_m) * rho_crit * V / count;
+  const double m_gas = omega_b * rho_crit * V / count;
+  auto wrap = [L = p.box](double v) {
+    v -= L * std::floor(v / L);
+    return v >= L ? v - L : v;
+  };
+  Particles out;
+  out.resize(count * (p.gas ? 2 : 1));
+  for (int species = 0; species < (p.gas ? 2 : 1); ++species) {
+    const double shift = species == 0 ? 0.0 : half;
+#pragma omp parallel for schedule(static)
+    for (std::size_t t = 0; t < tiles * tiles * tiles; ++t)
+      for (std::size_t k = 0; k < per_tile; ++k) {
+        const std::size_t i = species * count + t * per_tile + k;
+        const std::size_t tt[3] = {t / (tiles * tiles), (t / tiles) % tiles, t % tiles};
+        std::array<double, 3> q;
+        for (int a = 0; a < 3; ++a) q[a] = (tt[a] + p.glass_points[k][a]) * side + shift;
+        const auto psi = interpolate_periodic(g, q);
+        out.x[i] = wrap(q[0] + D * psi[0]);
+        out.y[i] = wrap(q[1] + D * psi[1]);
+        out.z[i] = wrap(q[2] + D * psi[2]);
+        out.vx[i] = vfac * D * psi[0];
+        out.vy[i] = vfac * D * psi[1];
+        out.vz[i] = vfac * D * psi[2];
+        out.type[i] = species == 0 ? 1 : 0;
+        out.id[i] = i + 1;
+        out.mass[i] = species == 0 ? m_dm : m_gas;
+        out.u[i] = species == 0 ? 0.0 : u_gas;
+      }
+  }
+  return out;
+}
+
+}  // namespace
+
 Particles make_cosmo_ics(const CosmoIcParams& p, const cosmology::Params& c, const Units& units,
                          const DisplacementGrid* parent, DisplacementGrid* grid) {
   LinearSpectrum spec = p.table.empty() ? LinearSpectrum::power_law(p.spectral_index)
@@ -100,7 +161,9 @@ Particles make_cosmo_ics(const CosmoIcParams& p, const cosmology::Params& c, con
   double cell = p.box / p.n;
   std::array<double, 3> origin{0, 0, 0};
   std::array<std::array<Grid, 3>, 2> psi;  // dark matter, gas
-  if (!parent && !grid) {
+  DisplacementGrid local;
+  DisplacementGrid* grid_used = grid ? grid : &local;
+  if (!parent && !grid && p.glass_points.empty()) {
     const GaussianField field = gaussian_field(p.n, p.box, power, p.seed);
     psi[0] = displacement(field, 0.0);
     if (p.gas) psi[1] = displacement(field, -0.5);  // gas at the cell corners
@@ -116,9 +179,11 @@ Particles make_cosmo_ics(const CosmoIcParams& p, const cosmology::Params& c, con
       g = child_grid(*parent, origin,
                      gaussian_field(p.n, p.n * cell, power, level_seed(p.seed, level), k_parent));
     }
-    psi[0] = level_particles(g, 1);
-    if (p.gas) psi[1] = level_particles(g, 0);
-    if (grid) *grid = std::move(g);
+    if (p.glass_points.empty()) {
+      psi[0] = level_particles(g, 1);
+      if (p.gas) psi[1] = level_particles(g, 0);
+    }
+    *grid_used = std::move(g);
   }
   const cosmology::Background bg(c.densities);
   const cosmology::Growth growth(bg);
@@ -136,6 +201,9 @@ Particles make_cosmo_ics(const CosmoIcParams& p, const cosmology::Params& c, con
   const double u_gas = kBoverMp * p.temperature / ((p.gamma - 1) * p.mu) /
                        (units.velocity_in_cm_per_s * units.velocity_in_cm_per_s);
 
+  if (!p.glass_points.empty())
+    return glass_particles(p, *grid_used, gr.D, vfac, c.densities.omega_m, c.omega_b, rho_crit,
+                           u_gas);
   Particles out;
   const std::size_t n = static_cast<std::size_t>(p.n);
   auto wrap = [L = p.box](double v) {

@@ -154,4 +154,35 @@ std::array<Grid, 3> level_particles(const DisplacementGrid& g, int parity) {
   return out;
 }
 
+std::array<double, 3> interpolate_periodic(const DisplacementGrid& g,
+                                           const std::array<double, 3>& x) {
+  if (!g.periodic) throw std::invalid_argument("interpolate_periodic: the grid does not wrap");
+  const int c = g.cells;
+  int base[3];
+  double w[3][4];
+  for (int a = 0; a < 3; ++a) {
+    const double u = (x[a] - g.origin[a]) / g.spacing;
+    const double fl = std::floor(u), t = u - fl;
+    base[a] = static_cast<int>(fl) - 1;
+    w[a][0] = -t * (t - 1) * (t - 2) / 6;
+    w[a][1] = (t + 1) * (t - 1) * (t - 2) / 2;
+    w[a][2] = -(t + 1) * t * (t - 2) / 2;
+    w[a][3] = (t + 1) * t * (t - 1) / 6;
+  }
+  auto wrap = [c](int i) { return static_cast<std::size_t>(((i % c) + c) % c); };
+  std::array<double, 3> out{0, 0, 0};
+  const std::size_t cs = static_cast<std::size_t>(c);
+  for (int p = 0; p < 4; ++p)
+    for (int q = 0; q < 4; ++q) {
+      const std::size_t row = (wrap(base[0] + p) * cs + wrap(base[1] + q)) * cs;
+      const double wpq = w[0][p] * w[1][q];
+      for (int r = 0; r < 4; ++r) {
+        const std::size_t idx = row + wrap(base[2] + r);
+        const double ww = wpq * w[2][r];
+        for (int a = 0; a < 3; ++a) out[a] += ww * g.psi[a][idx];
+      }
+    }
+  return out;
+}
+
 }  // namespace multizoom::ics

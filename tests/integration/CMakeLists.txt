@@ -51,6 +51,8 @@ multizoom_integration_test(sod_coarse SCRIPT sod ARGS 0.015625 0.25 0.002 12 0.0
 multizoom_integration_test(cosmo_ics)
 # Multi-level Zel'dovich ICs: three 32^3 levels, numpy checks (~20 s).
 multizoom_integration_test(cosmo_multilevel)
+# ic cosmo on a tiled 16^3 glass (2^3 tiles), P(k) against linear theory (~3 s).
+multizoom_integration_test(cosmo_glass)
 multizoom_integration_test(linear_growth TIMEOUT 900)
 multizoom_integration_test(zeldovich_pancake TIMEOUT 900)
 multizoom_integration_test(identity_zoom TIMEOUT 900)

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "multizoom/config/schema.hpp"
 #include "multizoom/core/particles.hpp"
@@ -37,6 +38,10 @@ struct CosmoIcParams {
   std::array<double, 3> center{};  ///< centre of this level's sub-box (with `parent`)
   bool store_displacement = true;  ///< write /Displacement/Grid for a next level
   std::string origin;              ///< the configuration file, for messages
+  std::string glass;               ///< glass tile file (empty: particles on the grid)
+  int glass_tiles = 1;             ///< tiles per side of the box
+  /// The tile's particle positions in units of its side ([0, 1)^3), filled by the caller.
+  std::vector<std::array<double, 3>> glass_points;
 };
 
 /// The `cosmo_ics` section.

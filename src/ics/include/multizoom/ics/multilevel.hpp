@@ -57,4 +57,9 @@ DisplacementGrid child_grid(const DisplacementGrid& parent, const std::array<dou
 /// cell centres origin + (i + 1/2) d (odd storage points), 0 for the cell corners origin + i d.
 std::array<Grid, 3> level_particles(const DisplacementGrid& g, int parity);
 
+/// psi at an arbitrary point x (top-level frame) of a periodic (level-1) storage grid, by
+/// tricubic Lagrange interpolation (4 points per axis): for particles off the grid (glass bases).
+std::array<double, 3> interpolate_periodic(const DisplacementGrid& g,
+                                           const std::array<double, 3>& x);
+
 }  // namespace multizoom::ics
