@@ -8,6 +8,8 @@
 #   MULTIZOOM  executable (default: build/multizoom, built if missing)
 #   GRIDS      IC grids to time (default "64 128")
 #   STEPS      comoving steps (default 10)
+#   ML_GRIDS   multi-level IC grids: levels 1-3 of n^3 each (default "64"; "" to skip)
+#   ML_ONLY    1: only the multi-level IC timings
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -30,7 +32,7 @@ timer=()
 
 printf '%-22s %8s %12s %10s %14s\n' "job" "threads" "particles" "wall [s]" "peak [MiB]"
 for n in $grids; do
-  printf 'output: {file: ics_%s.hdf5}\ncosmo_ics: {n: %s, box: 20.0}\ncosmology: {z_begin: 45}\n' \
+  printf 'output: {file: ics_%s.hdf5}\ncosmo_ics: {n: %s, box: 20.0, store_displacement: false}\ncosmology: {z_begin: 45}\n' \
     "$n" "$n" >"$work/ic_$n.yaml"
   for t in 1 2; do
     start=$(date +%s.%N)
@@ -46,6 +48,30 @@ for n in $grids; do
     printf '%-22s %8s %12s %10s %14s\n' "ic cosmo ${n}^3" "$t" $((2 * n * n * n)) "$wall" "$peak"
   done
 done
+
+# Multi-level ICs (paper section 4.1): level 1 storing its displacement, then levels 2 and 3
+# (half the side each, centred at the box centre), each from the previous file.
+for n in ${ML_GRIDS-64}; do
+  parent=""
+  for lv in 1 2 3; do
+    extra=""
+    [[ $lv -gt 1 ]] && extra=", parent: ml_${n}_$((lv - 1)).hdf5, center: [10.0, 10.0, 10.0]"
+    printf 'output: {file: ml_%s_%s.hdf5}\ncosmo_ics: {n: %s, box: 20.0%s}\ncosmology: {z_begin: 45}\n' \
+      "$n" "$lv" "$n" "$extra" >"$work/ml_${n}_$lv.yaml"
+    if [[ ${#timer[@]} -gt 0 ]]; then
+      out=$(OMP_NUM_THREADS=2 "${timer[@]}" "$exe" ic cosmo "$work/ml_${n}_$lv.yaml" 2>&1 | tail -1)
+      read -r wall kb <<<"$out"
+      peak=$(awk -v k="$kb" 'BEGIN { printf "%.0f", k / 1024 }')
+    else
+      start=$(date +%s.%N)
+      OMP_NUM_THREADS=2 "$exe" ic cosmo "$work/ml_${n}_$lv.yaml" 2>/dev/null
+      wall=$(awk -v s="$start" -v e="$(date +%s.%N)" 'BEGIN { printf "%.2f", e - s }')
+      peak="-"
+    fi
+    printf '%-22s %8s %12s %10s %14s\n' "ic cosmo ${n}^3 level $lv" 2 $((2 * n * n * n)) "$wall" "$peak"
+  done
+done
+[[ ${ML_ONLY:-0} == 1 ]] && exit 0
 
 # Comoving gravity-only steps on the 64^3 dark matter (gas off: no gas in these ICs).
 printf 'output: {file: dm64.hdf5}\ncosmo_ics: {n: 64, box: 20.0, gas: false}\ncosmology: {z_begin: 45}\n' \

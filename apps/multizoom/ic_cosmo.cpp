@@ -141,7 +141,8 @@ IcKind ic_cosmo() {
                       {"GasTemperature", p.temperature},
                       {"Seed", static_cast<double>(p.seed)},
                       {"ZoomLevel", level},
-                      {"GlassTiles", p.glass.empty() ? 0 : p.glass_tiles}};
+                      {"GlassTiles", p.glass.empty() ? 0 : p.glass_tiles},
+                      {"LptOrder", p.lpt}};
     if (keep) {
       r.info.numbers.push_back({"SubBoxOriginX", grid.origin[0]});
       r.info.numbers.push_back({"SubBoxOriginY", grid.origin[1]});

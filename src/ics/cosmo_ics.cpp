@@ -42,6 +42,9 @@ config::Section cosmo_ics_schema() {
        key("glass", Kind::String, std::nullopt,
            "glass file (e.g. from `multizoom ic glass`) tiled over the box as the unperturbed "
            "particles instead of the grid (level 1 only)"),
+       key("lpt", Kind::Int, "1",
+           "Lagrangian perturbation order: 1 Zel'dovich (paper), 2 second order (level 1 only)",
+           1.0, 2.0),
        key("glass_tiles", Kind::Int, "1", "glass tiles per side of the box", 1.0, 64.0),
        key("store_displacement", Kind::Bool, "true",
            "write /Displacement/Grid, the displacement a next zoom level reads")}};
@@ -70,6 +73,10 @@ CosmoIcParams parse_cosmo_ics(const YAML::Node& s, const std::string& origin,
   p.gamma = s["gamma"].as<double>();
   p.store_displacement = s["store_displacement"].as<bool>();
   p.glass_tiles = s["glass_tiles"].as<int>();
+  p.lpt = s["lpt"].as<int>();
+  if (p.lpt == 2 && s["parent"])
+    throw InputError(fmt::format(
+        "{}: cosmo_ics.lpt: 2 is for level 1 only (deeper levels are first order)", origin));
   if (s["glass"]) {
     std::filesystem::path t(s["glass"].as<std::string>());
     if (t.is_relative()) t = std::filesystem::path(base_dir) / t;
@@ -108,8 +115,10 @@ namespace {
 // ((a, b, c) + u) L / tiles (dark matter, IDs tile by tile in the glass's order) and, with gas,
 // the same points shifted by half the mean spacing along every axis; psi by tricubic
 // interpolation of the level-1 storage grid.
-Particles glass_particles(const CosmoIcParams& p, const DisplacementGrid& g, double D, double vfac,
-                          double omega_m, double omega_b, double rho_crit, double u_gas) {
+Particles glass_particles(const CosmoIcParams& p, const DisplacementGrid& g,
+                          const DisplacementGrid* g2, double D, double D2, double f2_over_f,
+                          double vfac, double omega_m, double omega_b, double rho_crit,
+                          double u_gas) {
   const std::size_t per_tile = p.glass_points.size();
   const std::size_t tiles = static_cast<std::size_t>(p.glass_tiles);
   const std::size_t count = per_tile * tiles * tiles * tiles;
@@ -133,12 +142,13 @@ Particles glass_particles(const CosmoIcParams& p, const DisplacementGrid& g, dou
         std::array<double, 3> q;
         for (int a = 0; a < 3; ++a) q[a] = (tt[a] + p.glass_points[k][a]) * side + shift;
         const auto psi = interpolate_periodic(g, q);
-        out.x[i] = wrap(q[0] + D * psi[0]);
-        out.y[i] = wrap(q[1] + D * psi[1]);
-        out.z[i] = wrap(q[2] + D * psi[2]);
-        out.vx[i] = vfac * D * psi[0];
-        out.vy[i] = vfac * D * psi[1];
-        out.vz[i] = vfac * D * psi[2];
+        const auto psi2 = g2 ? interpolate_periodic(*g2, q) : std::array<double, 3>{0, 0, 0};
+        out.x[i] = wrap(q[0] + D * psi[0] + D2 * psi2[0]);
+        out.y[i] = wrap(q[1] + D * psi[1] + D2 * psi2[1]);
+        out.z[i] = wrap(q[2] + D * psi[2] + D2 * psi2[2]);
+        out.vx[i] = vfac * (D * psi[0] + f2_over_f * D2 * psi2[0]);
+        out.vy[i] = vfac * (D * psi[1] + f2_over_f * D2 * psi2[1]);
+        out.vz[i] = vfac * (D * psi[2] + f2_over_f * D2 * psi2[2]);
         out.type[i] = species == 0 ? 1 : 0;
         out.id[i] = i + 1;
         out.mass[i] = species == 0 ? m_dm : m_gas;
@@ -163,14 +173,25 @@ Particles make_cosmo_ics(const CosmoIcParams& p, const cosmology::Params& c, con
   std::array<std::array<Grid, 3>, 2> psi;  // dark matter, gas
   DisplacementGrid local;
   DisplacementGrid* grid_used = grid ? grid : &local;
-  if (!parent && !grid && p.glass_points.empty()) {
+  DisplacementGrid second;  // 2LPT: psi2 on the level-1 storage layout
+  std::array<std::array<Grid, 3>, 2> psi2;
+  if (!parent && !grid && p.glass_points.empty() && p.lpt == 1) {
     const GaussianField field = gaussian_field(p.n, p.box, power, p.seed);
     psi[0] = displacement(field, 0.0);
     if (p.gas) psi[1] = displacement(field, -0.5);  // gas at the cell corners
   } else {
     DisplacementGrid g;
     if (!parent) {
-      g = level1_grid(gaussian_field(p.n, p.box, power, p.seed));
+      const GaussianField field = gaussian_field(p.n, p.box, power, p.seed);
+      g = level1_grid(field);
+      if (p.lpt == 2) {
+        second = g;
+        second.psi = displacement(second_order_source(field), -0.5, 2);
+        if (p.glass_points.empty()) {
+          psi2[0] = level_particles(second, 1);
+          if (p.gas) psi2[1] = level_particles(second, 0);
+        }
+      }
     } else {
       cell = parent->spacing;
       origin = child_origin(*parent, p.center, p.origin + ": cosmo_ics.center");
@@ -191,6 +212,10 @@ Particles make_cosmo_ics(const CosmoIcParams& p, const cosmology::Params& c, con
   const auto gr = growth.at(a);
   // Peculiar velocity per unit displacement, and GADGET's snapshot velocity v / sqrt(a).
   const double vfac = a * bg.hubble(a) * gr.f / std::sqrt(a);
+  // 2LPT: D2 = -3/7 D^2 Omega_m(a)^(-1/143), f2 = 2 Omega_m(a)^(6/11) (Bouchet et al. 1995).
+  const double om_a = bg.omega_m_at(a);
+  const double D2 = p.lpt == 2 ? -3.0 / 7.0 * gr.D * gr.D * std::pow(om_a, -1.0 / 143) : 0.0;
+  const double f2_over_f = 2 * std::pow(om_a, 6.0 / 11) / gr.f;
   const double rho_crit = bg.critical_density(units.G);
   const double vcell = cell * cell * cell;
   const double m_gas = p.gas ? c.omega_b * rho_crit * vcell : 0.0;
@@ -202,8 +227,8 @@ Particles make_cosmo_ics(const CosmoIcParams& p, const cosmology::Params& c, con
                        (units.velocity_in_cm_per_s * units.velocity_in_cm_per_s);
 
   if (!p.glass_points.empty())
-    return glass_particles(p, *grid_used, gr.D, vfac, c.densities.omega_m, c.omega_b, rho_crit,
-                           u_gas);
+    return glass_particles(p, *grid_used, p.lpt == 2 ? &second : nullptr, gr.D, D2, f2_over_f, vfac,
+                           c.densities.omega_m, c.omega_b, rho_crit, u_gas);
   Particles out;
   const std::size_t n = static_cast<std::size_t>(p.n);
   auto wrap = [L = p.box](double v) {
@@ -221,11 +246,18 @@ Particles make_cosmo_ics(const CosmoIcParams& p, const cosmology::Params& c, con
           const double q[3] = {origin[0] + (i + 0.5 + shift) * cell,
                                origin[1] + (j + 0.5 + shift) * cell,
                                origin[2] + (k + 0.5 + shift) * cell};
-          const double d[3] = {gr.D * ps[0][cidx], gr.D * ps[1][cidx], gr.D * ps[2][cidx]};
+          double d[3] = {gr.D * ps[0][cidx], gr.D * ps[1][cidx], gr.D * ps[2][cidx]};
+          double v[3] = {vfac * d[0], vfac * d[1], vfac * d[2]};
+          if (p.lpt == 2)
+            for (int ax = 0; ax < 3; ++ax) {
+              const double d2 = D2 * psi2[species][ax][cidx];
+              d[ax] += d2;
+              v[ax] += vfac * f2_over_f * d2;
+            }
           const std::uint8_t type = species == 0 ? 1 : 0;
           out.push_back(type, id++, species == 0 ? m_dm : m_gas,
                         {wrap(q[0] + d[0]), wrap(q[1] + d[1]), wrap(q[2] + d[2])},
-                        {vfac * d[0], vfac * d[1], vfac * d[2]});
+                        {v[0], v[1], v[2]});
           if (species == 1) out.u.back() = u_gas;
         }
   }

@@ -140,4 +140,86 @@ std::array<Grid, 3> displacement(const GaussianField& f, double shift, int facto
   return out;
 }
 
+namespace {
+
+// The field with modes mult(k) delta_k of `f` evaluated like displacement() (shift, factor).
+Grid weighted(const GaussianField& f, double shift, int factor,
+              const std::function<std::array<double, 2>(const double*)>& mult) {
+  const int n = f.n, nh = n / 2 + 1, M = factor * n, mh = M / 2 + 1;
+  const double kf = 2 * std::numbers::pi / f.box;
+  std::vector<std::array<double, 2>> m(static_cast<std::size_t>(M) * M * mh, {0.0, 0.0});
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int l = 0; l < nh; ++l) {
+        const std::size_t idx = (static_cast<std::size_t>(i) * n + j) * nh + l;
+        const int si = signed_index(i, n), sj = signed_index(j, n);
+        const double kv[3] = {kf * si, kf * sj, kf * l};
+        if (si == 0 && sj == 0 && l == 0) continue;
+        const auto w = mult(kv);
+        const double re = w[0] * f.modes[idx][0] - w[1] * f.modes[idx][1];
+        const double im = w[0] * f.modes[idx][1] + w[1] * f.modes[idx][0];
+        const double ph = (kv[0] + kv[1] + kv[2]) * shift * f.box / n;
+        const double cs = std::cos(ph), sn = std::sin(ph);
+        const std::size_t oi = static_cast<std::size_t>((si + M) % M),
+                          oj = static_cast<std::size_t>((sj + M) % M);
+        m[(oi * M + oj) * mh + l] = {re * cs - im * sn, re * sn + im * cs};
+      }
+  Grid out = backward(m, M);
+  const double inv = 1.0 / (static_cast<double>(n) * n * n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < out.size(); ++c) out[c] *= inv;
+  return out;
+}
+
+}  // namespace
+
+GaussianField second_order_source(const GaussianField& f) {
+  const int n = f.n, M = 2 * n, mh = M / 2 + 1, nh = n / 2 + 1;
+  // phi_,ij = IFFT(k_i k_j / k^2 delta_k) (psi = -grad phi, lap phi = delta) on the (2n)^3 grid
+  // of points j dx / 2: products of modes below the n-grid Nyquist do not alias there.
+  const int pairs[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+  std::array<Grid, 6> d;
+  for (int p = 0; p < 6; ++p) {
+    const int a = pairs[p][0], b = pairs[p][1];
+    d[p] = weighted(f, -0.5, 2, [a, b](const double* k) -> std::array<double, 2> {
+      return {k[a] * k[b] / (k[0] * k[0] + k[1] * k[1] + k[2] * k[2]), 0.0};
+    });
+  }
+  Grid src(d[0].size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < src.size(); ++c)
+    src[c] = d[0][c] * d[1][c] + d[0][c] * d[2][c] + d[1][c] * d[2][c] - d[3][c] * d[3][c] -
+             d[4][c] * d[4][c] - d[5][c] * d[5][c];
+  std::vector<std::array<double, 2>> sk(static_cast<std::size_t>(M) * M * mh);
+  fftw_plan plan = fftw_plan_dft_r2c_3d(M, M, M, src.data(),
+                                        reinterpret_cast<fftw_complex*>(sk.data()), FFTW_ESTIMATE);
+  if (!plan) throw std::runtime_error("zeldovich: FFTW could not plan the transform");
+  fftw_execute(plan);
+  fftw_destroy_plan(plan);
+  // Back to the n^3 layout and convention (modes of the cell-centre grid, factor n^3 / M^3 and
+  // the phase e^{i k . dx / 2} of the fine grid's origin), band limited like the field; the
+  // returned "density" is -S_k so that displacement() gives psi2 = grad phi2, lap phi2 = S.
+  GaussianField out;
+  out.n = n;
+  out.box = f.box;
+  out.modes.assign(static_cast<std::size_t>(n) * n * nh, {0.0, 0.0});
+  const double kf = 2 * std::numbers::pi / f.box, dx = f.box / n;
+  const double norm = 1.0 / 8.0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int l = 0; l < nh; ++l) {
+        const int si = signed_index(i, n), sj = signed_index(j, n);
+        if (i == n / 2 || j == n / 2 || l == n / 2) continue;
+        const std::size_t oi = static_cast<std::size_t>((si + M) % M),
+                          oj = static_cast<std::size_t>((sj + M) % M);
+        const auto& v = sk[(oi * M + oj) * mh + l];
+        const double ph = kf * (si + sj + l) * 0.5 * dx;
+        const double cs = std::cos(ph), sn = std::sin(ph);
+        out.modes[(static_cast<std::size_t>(i) * n + j) * nh + l] = {
+            -norm * (v[0] * cs - v[1] * sn), -norm * (v[0] * sn + v[1] * cs)};
+      }
+  return out;
+}
+
 }  // namespace multizoom::ics

@@ -53,6 +53,8 @@ multizoom_integration_test(cosmo_ics)
 multizoom_integration_test(cosmo_multilevel)
 # ic cosmo on a tiled 16^3 glass (2^3 tiles), P(k) against linear theory (~3 s).
 multizoom_integration_test(cosmo_glass)
+# ic cosmo with lpt: 2 against a numpy second-order term (~1 s).
+multizoom_integration_test(cosmo_2lpt)
 multizoom_integration_test(linear_growth TIMEOUT 900)
 multizoom_integration_test(zeldovich_pancake TIMEOUT 900)
 multizoom_integration_test(identity_zoom TIMEOUT 900)

@@ -273,3 +273,64 @@ TEST(Zeldovich, ExcludedModesAreZeroAndTheOthersUnchanged) {
   EXPECT_GT(zeroed, 0);
   EXPECT_GT(kept, 0);
 }
+
+namespace {
+
+// A field of cosine waves delta = sum A cos(k . (x - dx / 2)) set directly in the r2c layout
+// (cell-centre convention of gaussian_field: mode m_k = n^3 A / 2 at +k and at -k).
+ics::GaussianField waves(int n, double L, const std::vector<std::array<int, 4>>& w) {
+  ics::GaussianField f;
+  f.n = n;
+  f.box = L;
+  const int nh = n / 2 + 1;
+  f.modes.assign(std::size_t(n) * n * nh, {0.0, 0.0});
+  for (const auto& [i, j, l, a] : w) {
+    const double amp = double(n) * n * n * a * 1e-3 / 2;
+    f.modes[(std::size_t((i + n) % n) * n + (j + n) % n) * nh + l][0] += amp;
+    if (l == 0) f.modes[(std::size_t((n - i) % n) * n + (n - j) % n) * nh][0] += amp;
+  }
+  return f;
+}
+
+}  // namespace
+
+TEST(SecondOrder, APlaneWaveHasNoSecondOrderDisplacement) {
+  // One plane wave: phi depends on one coordinate, so every phi_,ii phi_,jj (i != j) and phi_,ij
+  // vanish and psi2 = 0 (to rounding relative to psi1^2 k).
+  const int n = 16;
+  const double L = 2 * std::numbers::pi;
+  for (const auto& w : std::vector<std::array<int, 4>>{{2, 0, 0, 5}, {1, 1, 0, 5}, {1, 2, 3, 5}}) {
+    const auto psi2 = ics::displacement(ics::second_order_source(waves(n, L, {w})));
+    double mx = 0;
+    for (const auto& g : psi2)
+      for (double v : g) mx = std::max(mx, std::abs(v));
+    EXPECT_LT(mx, 1e-17) << w[0] << w[1] << w[2];  // psi1^2 k ~ 2.5e-5
+  }
+}
+
+TEST(SecondOrder, TwoCrossedWavesMatchTheAnalyticTerm) {
+  // delta = A cos(k1 x') + B cos(k2 y'): phi = -A cos(k1 x') / k1^2 - B cos(k2 y') / k2^2, the
+  // source phi_,xx phi_,yy = A B cos(k1 x') cos(k2 y'), so phi2 = -A B cos cos / (k1^2 + k2^2)
+  // and psi2 = grad phi2 = A B / (k1^2 + k2^2) (k1 sin(k1 x') cos(k2 y'),
+  // k2 cos(k1 x') sin(k2 y'), 0).
+  const int n = 16;
+  const double L = 2 * std::numbers::pi, dx = L / n;
+  const double A = 3e-3, B = 2e-3, k1 = 1, k2 = 2;
+  const auto psi2 =
+      ics::displacement(ics::second_order_source(waves(n, L, {{1, 0, 0, 3}, {0, 2, 0, 2}})));
+  double err = 0, scale = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int l = 0; l < n; ++l) {
+        const std::size_t c = (std::size_t(i) * n + j) * n + l;
+        const double x = i * dx, y = j * dx, f = A * B / (k1 * k1 + k2 * k2);
+        const double e[3] = {f * k1 * std::sin(k1 * x) * std::cos(k2 * y),
+                             f * k2 * std::cos(k1 * x) * std::sin(k2 * y), 0.0};
+        for (int a = 0; a < 3; ++a) {
+          err = std::max(err, std::abs(psi2[a][c] - e[a]));
+          scale = std::max(scale, std::abs(e[a]));
+        }
+      }
+  EXPECT_GT(scale, 1e-6);
+  EXPECT_LT(err, 1e-10 * scale);
+}

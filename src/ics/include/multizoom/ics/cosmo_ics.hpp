@@ -38,6 +38,7 @@ struct CosmoIcParams {
   std::array<double, 3> center{};  ///< centre of this level's sub-box (with `parent`)
   bool store_displacement = true;  ///< write /Displacement/Grid for a next level
   std::string origin;              ///< the configuration file, for messages
+  int lpt = 1;                     ///< 1: Zel'dovich, 2: second-order (2LPT; level 1 only)
   std::string glass;               ///< glass tile file (empty: particles on the grid)
   int glass_tiles = 1;             ///< tiles per side of the box
   /// The tile's particle positions in units of its side ([0, 1)^3), filled by the caller.

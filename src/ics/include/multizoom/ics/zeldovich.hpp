@@ -40,4 +40,11 @@ Grid density(const GaussianField& f);
 /// grid of points (j / factor + 1/2 + shift) dx, j = 0 .. factor n - 1.
 std::array<Grid, 3> displacement(const GaussianField& f, double shift = 0.0, int factor = 1);
 
+/// Second-order Lagrangian perturbation theory: the field whose displacement() is psi2 =
+/// grad phi2 with lap phi2 = sum_{i<j} (phi_,ii phi_,jj - phi_,ij^2), phi the first-order
+/// potential (psi1 = -grad phi, lap phi = delta). The products are formed on the (2n)^3 grid
+/// (no aliasing of the band below the n-grid Nyquist) and the result is band-limited like `f`.
+/// Positions then are x = q + D1 psi1 + D2 psi2 with D2 = -3/7 D1^2 Omega_m^(-1/143).
+GaussianField second_order_source(const GaussianField& f);
+
 }  // namespace multizoom::ics
