@@ -16,10 +16,11 @@ config::Section record_schema() {
   s.keys.push_back(key("size", Kind::Double, std::nullopt,
                        "side of the zoom region (recording is on when given)", 0.0, INFINITY,
                        true));
-  s.keys.push_back(key("grid", Kind::Int, "0",
-                       "tidal-grid nodes per side (0: region side / (2 mean particle spacings) + 1, or / (1 "
-                       "spacing) + 1 without near sources)", 0,
-                       1024));
+  s.keys.push_back(
+      key("grid", Kind::Int, "0",
+          "tidal-grid nodes per side (0: region side / (2 mean particle spacings) + 1, or / (1 "
+          "spacing) + 1 without near sources)",
+          0, 1024));
   s.keys.push_back(key("flush_steps", Kind::Int, "64",
                        "recorded steps per boundary file (also flushed at every checkpoint)", 1,
                        1e9));

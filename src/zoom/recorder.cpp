@@ -152,14 +152,26 @@ RecordStats Recorder::record(std::uint64_t step, double time, const Particles& p
     rec.tidal[3 * k + 1] = static_cast<float>(ay_[k]);
     rec.tidal[3 * k + 2] = static_cast<float>(az_[k]);
   }
-  // Ghosts: gas outside within margin * H of the region.
+  // Ghosts: gas outside within margin * H of the region, and gas inside within its own volume's
+  // side (m / rho)^(1/3) of a face: split in the child, the children of both that fall outside
+  // tile the outside of every face (those inside are dropped there).
   const auto gas = static_cast<std::uint8_t>(Species::Gas);
   std::vector<std::size_t> ghosts;
   double hmax = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (p.type[i] != gas || !(p.hsml[i] > 0)) continue;
-    if (region_.contains(p.x[i], p.y[i], p.z[i])) continue;
-    if (periodic_distance(region_, per_, p.x[i], p.y[i], p.z[i]) < prm_.ghost_margin * p.hsml[i]) {
+    bool take;
+    if (region_.contains(p.x[i], p.y[i], p.z[i])) {
+      const double q[3] = {p.x[i], p.y[i], p.z[i]};
+      double inner = region_.size;
+      for (int d = 0; d < 3; ++d)
+        inner = std::min({inner, q[d] - region_.lo[d], region_.lo[d] + region_.size - q[d]});
+      take = p.rho[i] > 0 && inner < std::cbrt(p.mass[i] / p.rho[i]);
+    } else {
+      take =
+          periodic_distance(region_, per_, p.x[i], p.y[i], p.z[i]) < prm_.ghost_margin * p.hsml[i];
+    }
+    if (take) {
       ghosts.push_back(i);
       hmax = std::max(hmax, p.hsml[i]);
     }

@@ -11,6 +11,29 @@
 
 namespace multizoom::zoom {
 
+namespace {
+
+// Keeps the particles i of p for which keep(i) holds (asked in increasing i), in order.
+template <class Keep>
+void keep_if(Particles& p, Keep&& keep) {
+  std::size_t w = 0;
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!keep(i)) continue;
+    if (w != i) {
+      for (const auto& f : kDoubleFields) (p.*f.member)[w] = (p.*f.member)[i];
+      p.id[w] = p.id[i];
+      p.parent_id[w] = p.parent_id[i];
+      p.type[w] = p.type[i];
+      p.phase[w] = p.phase[i];
+    }
+    ++w;
+  }
+  if (w != n) p.resize(w);
+}
+
+}  // namespace
+
 Replay::~Replay() = default;
 
 Replay::Replay(const ReplayParams& prm, const gravity::Params& gp) : prm_(prm) {
@@ -152,7 +175,12 @@ Particles Replay::ghosts(std::size_t k) {
   // Ghost children get IDs of their own range (they are never written to snapshots); the same
   // stream at every record keeps each ghost's children in the same arrangement.
   std::uint64_t gid = std::uint64_t{1} << 62;
-  return split_particles(s.ghosts, s.ghost_grad, split_, 0, false, gid);
+  Particles g = split_particles(s.ghosts, s.ghost_grad, split_, 0, false, gid);
+  // Children that fall inside the region are dropped: the region's own particles represent it
+  // (a parent ghost within a quarter of its spacing of a face would otherwise double the mass
+  // there).
+  keep_if(g, [&](std::size_t i) { return !region_.contains(g.x[i], g.y[i], g.z[i]); });
+  return g;
 }
 
 std::size_t Replay::insert_inflow(std::size_t k, Particles& p, std::uint64_t& next_id,
@@ -184,26 +212,14 @@ std::size_t Replay::insert_inflow(std::size_t k, Particles& p, std::uint64_t& ne
 }
 
 std::size_t Replay::remove_outside(Particles& p, FlowTotals& totals) const {
-  std::size_t w = 0;
   const std::size_t n = p.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!region_.contains(p.x[i], p.y[i], p.z[i])) {
-      totals.out_n += 1;
-      totals.out_mass += p.mass[i];
-      continue;
-    }
-    if (w != i) {
-      for (const auto& f : kDoubleFields) (p.*f.member)[w] = (p.*f.member)[i];
-      p.id[w] = p.id[i];
-      p.parent_id[w] = p.parent_id[i];
-      p.type[w] = p.type[i];
-      p.phase[w] = p.phase[i];
-    }
-    ++w;
-  }
-  const std::size_t removed = n - w;
-  if (removed > 0) p.resize(w);
-  return removed;
+  keep_if(p, [&](std::size_t i) {
+    if (region_.contains(p.x[i], p.y[i], p.z[i])) return true;
+    totals.out_n += 1;
+    totals.out_mass += p.mass[i];
+    return false;
+  });
+  return n - p.size();
 }
 
 }  // namespace multizoom::zoom

@@ -51,7 +51,8 @@ class Replay {
   /// outside the region) to (ax, ay, az) at the n points.
   void add_external(double t, const double* x, const double* y, const double* z, std::size_t n,
                     double* ax, double* ay, double* az);
-  /// The ghosts of record k split to the child's resolution.
+  /// The ghosts of record k split to the child's resolution, without the children that fall inside
+  /// the region.
   Particles ghosts(std::size_t k);
   /// Appends the inflow of record k, split to the child's resolution and moved inside the region,
   /// to p; new IDs from next_id. Returns the number inserted.
