@@ -14,6 +14,8 @@ StepFactors kdk_factors(const Background& bg, double a0, double a_mid, double a1
   s.drift = bg.drift_factor(a0, a1);
   s.hydro_kick0 = bg.hydro_kick_factor(a0, a_mid, gamma);
   s.hydro_kick1 = bg.hydro_kick_factor(a_mid, a1, gamma);
+  s.energy0 = bg.drift_factor(a0, a_mid);
+  s.energy1 = bg.drift_factor(a_mid, a1);
   return s;
 }
 

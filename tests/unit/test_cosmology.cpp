@@ -151,6 +151,19 @@ TEST(CosmologyFactors, KdkStep) {
   expect_rel(s.kick0 + s.kick1, bg.kick_factor(a0, s.a1), 1e-10, "kick halves");
   expect_rel(s.hydro_kick0 + s.hydro_kick1, bg.hydro_kick_factor(a0, s.a1, g), 1e-10, "hydro");
   EXPECT_GT(s.kick0, s.kick1);  // 1/a decreases along the step
+  // The entropic-energy factors of comoving SPH: int dt / a^2 over each half step.
+  EXPECT_DOUBLE_EQ(s.energy0, bg.drift_factor(a0, s.a_mid));
+  EXPECT_DOUBLE_EQ(s.energy1, bg.drift_factor(s.a_mid, s.a1));
+  expect_rel(s.energy0 + s.energy1, s.drift, 1e-10, "energy halves");
+}
+
+TEST(CosmologyFactors, EnergyHalvesEdS) {
+  // EdS: int da / (a^3 H) = 2 / H0 (a1^-1/2 - a2^-1/2) over each half, closed form to 1e-10.
+  const double h0 = kH0, a0 = 0.05, am = 0.06, a1 = 0.07;
+  const auto bg = model(1.0, 0.0);
+  const cosmo::StepFactors s = cosmo::kdk_factors(bg, a0, am, a1, 5.0 / 3.0);
+  expect_rel(s.energy0, 2.0 / h0 * (1.0 / std::sqrt(a0) - 1.0 / std::sqrt(am)), 1e-10, "half 0");
+  expect_rel(s.energy1, 2.0 / h0 * (1.0 / std::sqrt(am) - 1.0 / std::sqrt(a1)), 1e-10, "half 1");
 }
 
 // The run loop's recipe on one linear mode: displacement psi and momentum p = a^2 dpsi/dt with the

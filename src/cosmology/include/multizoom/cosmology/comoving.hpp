@@ -5,6 +5,7 @@
 ///   x += p       * drift_factor(a0, a1)
 ///   forces at a1
 ///   p += g(x)    * kick_factor(a_mid, a1)       + f_hydro * hydro_kick_factor(a_mid, a1)
+/// and the entropic energy of the gas u~ += (du~/dt)_SPH * drift_factor over each half step,
 /// with a_mid the scale factor at the middle of the step in cosmic time. g is the comoving
 /// gravitational acceleration (G m / r^2 on comoving positions, mean density removed in periodic
 /// boxes); see docs/cosmology.md for the hydro terms.
@@ -22,6 +23,8 @@ struct StepFactors {
   double drift = 0.0;        ///< int dt / a^2 over the whole step
   double hydro_kick0 = 0.0;  ///< int dt / a^(3 (gamma - 1)) over the first half
   double hydro_kick1 = 0.0;  ///< the same over the second half
+  double energy0 = 0.0;      ///< int dt / a^2 over the first half (du~/dt of comoving SPH)
+  double energy1 = 0.0;      ///< the same over the second half
 };
 
 /// The factors of a KDK step through the scale factors a0 <= a_mid <= a1 (gamma for the hydro
