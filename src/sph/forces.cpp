@@ -12,6 +12,14 @@
 
 namespace multizoom::sph {
 
+ComovingFactors comoving_factors(double a, double hubble, double gamma) {
+  ComovingFactors f;
+  f.enabled = true;
+  f.hubble_a2 = a * a * hubble;
+  f.fac_mu = std::pow(a, 1.5 * (gamma - 1.0)) / a;
+  return f;
+}
+
 ForceStats compute_forces(const Particles& p, const Periodicity& per, const ForceParams& prm,
                           std::vector<double>& hax, std::vector<double>& hay,
                           std::vector<double>& haz, std::vector<double>& dudt) {
@@ -72,6 +80,8 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
   // The per-target tree walk: the reference path, used for groups whose candidate list cannot
   // use one periodic image per leaf (tiny periodic boxes).
   const bool asym = prm.energy == EnergyEquation::Asymmetric;
+  const ComovingFactors& cf = prm.comoving;
+  const bool co = cf.enabled;
   auto walk_one = [&](std::size_t a, std::vector<std::uint32_t>& stack) {
     double ax = 0, ay = 0, az = 0, du = 0, vsig = c[a];
     stack.clear();
@@ -100,22 +110,30 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
         const double r = std::sqrt(r2);
         const double dvx = vx[a] - vx[b], dvy = vy[a] - vy[b], dvz = vz[a] - vz[b];
         const double vr = dvx * dx + dvy * dy + dvz * dz;
+        // Comoving runs: the viscosity sees the Hubble flow (forces.hpp).
+        const double vrc = co ? vr + cf.hubble_a2 * r2 : vr;
         double visc = 0;
-        if (vr < 0) {
+        if (vrc < 0) {
           const double h = 0.5 * Hab;
-          const double mu = h * vr / (r2 + 0.01 * h * h);
+          double mu = h * vrc / (r2 + 0.01 * h * h);
+          if (co) mu *= cf.fac_mu;
           const double cab = 0.5 * (c[a] + c[b]);
           const double rhoab = 0.5 * (rho[a] + rho[b]);
           visc = (-prm.alpha * cab * mu + prm.beta * mu * mu) / rhoab * 0.5 * (fb[a] + fb[b]);
         }
-        vsig = std::max(vsig, c[a] + c[b] - 3.0 * std::min(0.0, vr / r));
+        const double vsr = co ? cf.fac_mu * vrc : vr;
+        vsig = std::max(vsig, c[a] + c[b] - 3.0 * std::min(0.0, vsr / r));
         // grad_a W = dW/dr r_ab / r.
         const double g = kernel_dWdr(prm.kernel, r, Hab) / r;
         const double f = t.m[b] * (pr[a] + pr[b] + visc) * g;
         ax -= f * dx;
         ay -= f * dy;
         az -= f * dz;
-        du += asym ? t.m[b] * (pr[a] + 0.5 * visc) * g * vr : 0.5 * f * vr;
+        if (co)
+          du += asym ? t.m[b] * g * (pr[a] * vr + 0.5 * visc * vrc)
+                     : 0.5 * t.m[b] * g * ((pr[a] + pr[b]) * vr + visc * vrc);
+        else
+          du += asym ? t.m[b] * (pr[a] + 0.5 * visc) * g * vr : 0.5 * f * vr;
       }
     }
     return ForceSums{ax, ay, az, du, vsig};

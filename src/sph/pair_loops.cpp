@@ -53,12 +53,14 @@ KernelSums density_sums_k(const double* r2, const double* m, std::size_t n, doub
   return {sw, sdw, smw, static_cast<std::size_t>(cnt)};
 }
 
-template <KernelType K>
+// Co: comoving variables (forces.hpp); without it the code is the non-comoving loop unchanged.
+template <KernelType K, bool Co>
 ForceSums force_sums_k(const ForceParams& prm, const ForceTarget& a, const ForceCandidates& b,
                        const std::uint32_t* sel) {
   const double sigma = kernel_sigma(K);
   double ax = 0, ay = 0, az = 0, du = 0, vsig = a.c;
   const bool asym = prm.energy == EnergyEquation::Asymmetric;
+  const double hubble_a2 = prm.comoving.hubble_a2, fac_mu = prm.comoving.fac_mu;
 #pragma omp simd reduction(+ : ax, ay, az, du) reduction(max : vsig)
   for (std::size_t k = 0; k < b.n; ++k) {
     const std::size_t j = sel[k];
@@ -74,7 +76,10 @@ ForceSums force_sums_k(const ForceParams& prm, const ForceTarget& a, const Force
     const double dvx = a.vx - b.vx[j], dvy = a.vy - b.vy[j], dvz = a.vz - b.vz[j];
     const double vr = dvx * dx + dvy * dy + dvz * dz;
     const double h = 0.5 * Hab;
-    const double mu = vr < 0.0 ? h * vr / (r2 + 0.01 * h * h) : 0.0;
+    double vrc = vr;  // the approach speed the viscosity sees
+    if constexpr (Co) vrc = vr + hubble_a2 * r2;
+    double mu = vrc < 0.0 ? h * vrc / (r2 + 0.01 * h * h) : 0.0;
+    if constexpr (Co) mu *= fac_mu;
     const double cab = 0.5 * (a.c + b.c[j]);
     const double rhoab = 0.5 * (a.rho + b.rho[j]);
     const double visc =
@@ -83,10 +88,18 @@ ForceSums force_sums_k(const ForceParams& prm, const ForceTarget& a, const Force
     ax -= f * dx;
     ay -= f * dy;
     az -= f * dz;
-    const double fa = in ? b.m[j] * (a.pr + 0.5 * visc) * dWdr * invr : 0.0;
-    du += asym ? fa * vr : 0.5 * f * vr;
-    const double vs = a.c + b.c[j] - 3.0 * std::min(0.0, vr * invr);
-    vsig = std::max(vsig, in ? vs : 0.0);
+    if constexpr (Co) {
+      const double mg = in ? b.m[j] * dWdr * invr : 0.0;
+      du += asym ? mg * (a.pr * vr + 0.5 * visc * vrc)
+                 : 0.5 * mg * ((a.pr + b.pr[j]) * vr + visc * vrc);
+      const double vs = a.c + b.c[j] - 3.0 * std::min(0.0, fac_mu * vrc * invr);
+      vsig = std::max(vsig, in ? vs : 0.0);
+    } else {
+      const double fa = in ? b.m[j] * (a.pr + 0.5 * visc) * dWdr * invr : 0.0;
+      du += asym ? fa * vr : 0.5 * f * vr;
+      const double vs = a.c + b.c[j] - 3.0 * std::min(0.0, vr * invr);
+      vsig = std::max(vsig, in ? vs : 0.0);
+    }
   }
   return {ax, ay, az, du, vsig};
 }
@@ -107,13 +120,21 @@ KernelSums density_sums(KernelType k, const double* r2, const double* m, std::si
 
 ForceSums force_sums(const ForceParams& prm, const ForceTarget& a, const ForceCandidates& b,
                      const std::uint32_t* sel) {
+  if (prm.comoving.enabled) switch (prm.kernel) {
+      case KernelType::CubicSpline:
+        return force_sums_k<KernelType::CubicSpline, true>(prm, a, b, sel);
+      case KernelType::WendlandC2:
+        return force_sums_k<KernelType::WendlandC2, true>(prm, a, b, sel);
+      case KernelType::WendlandC4:
+        return force_sums_k<KernelType::WendlandC4, true>(prm, a, b, sel);
+    }
   switch (prm.kernel) {
     case KernelType::CubicSpline:
-      return force_sums_k<KernelType::CubicSpline>(prm, a, b, sel);
+      return force_sums_k<KernelType::CubicSpline, false>(prm, a, b, sel);
     case KernelType::WendlandC2:
-      return force_sums_k<KernelType::WendlandC2>(prm, a, b, sel);
+      return force_sums_k<KernelType::WendlandC2, false>(prm, a, b, sel);
     case KernelType::WendlandC4:
-      return force_sums_k<KernelType::WendlandC4>(prm, a, b, sel);
+      return force_sums_k<KernelType::WendlandC4, false>(prm, a, b, sel);
   }
   return {};
 }

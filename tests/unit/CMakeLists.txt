@@ -19,6 +19,7 @@ multizoom_unit_test(test_sph_kernel multizoom_sph)
 multizoom_unit_test(test_sph_density multizoom_sph)
 multizoom_unit_test(test_sph_forces multizoom_sph)
 multizoom_unit_test(test_sph_ghosts multizoom_sph)
+multizoom_unit_test(test_sph_comoving multizoom_sph)
 multizoom_unit_test(test_octree multizoom_octree)
 
 # test_io writes broken files and reads GADGET-4's own files independently with the HDF5 C API.

@@ -9,30 +9,14 @@
 
 #include "multizoom/sph/density.hpp"
 #include "multizoom/sph/forces.hpp"
+#include "sph_test_common.hpp"
 
 namespace mz = multizoom;
 namespace sph = multizoom::sph;
 
 namespace {
 
-// A clustered gas set with random velocities and energies; densities from the density loop.
-mz::Particles gas_cloud(std::size_t n, const mz::Periodicity& per, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0, 1);
-  std::normal_distribution<double> g(0, 0.05);
-  mz::Particles p;
-  for (std::uint64_t i = 0; i < n; ++i) {
-    std::array<double, 3> x{};
-    for (int a = 0; a < 3; ++a) {
-      x[a] = i % 2 ? u(rng) : 0.5 + g(rng);
-      if (per.box[a] > 0) x[a] -= per.box[a] * std::floor(x[a] / per.box[a]);
-    }
-    p.push_back(0, i + 1, 1.0 + u(rng), x, {g(rng), g(rng), g(rng)});
-    p.u.back() = 0.5 + u(rng);
-  }
-  sph::compute_density(p, per, {});
-  return p;
-}
+using sphtest::gas_cloud;
 
 // The same equations, every pair, written out independently.
 void brute_forces(const mz::Particles& p, const mz::Periodicity& per, const sph::ForceParams& f,

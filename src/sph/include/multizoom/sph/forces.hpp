@@ -21,6 +21,15 @@
 /// signal velocity v_sig,i = max_j (c_i + c_j - 3 min(0, v_ij . r_ij / r_ij)) (Monaghan 1997,
 /// Springel 2005) gives its Courant time step C H_i / v_sig,i.
 ///
+/// Comoving runs (ForceParams::comoving, docs/cosmology.md): positions, densities and smoothing
+/// lengths are comoving, the velocities are the momenta p = a^2 dx/dt and u is the entropic energy
+/// u~ = a^(3 (gamma - 1)) u. The pressure terms are the equations above in these variables; the
+/// viscosity sees the physical approach speed through v_ij . r_ij -> p_ij . x_ij + a^2 H |x_ij|^2
+/// (the Hubble flow) and mu_ij -> fac_mu mu_ij, fac_mu = a^(3 (gamma - 1) / 2) / a, which makes
+/// Pi_ij = a^(3 gamma - 6) times the physical viscosity; its heating term uses the same Hubble-flow
+/// v_ij . r_ij. The results are then f_SPH (dp/dt = a^(-3 (gamma - 1)) f_SPH, the hydro kick) and
+/// (du~/dt)_SPH (du~/dt = a^-2 (du~/dt)_SPH, the drift factor).
+///
 /// Ghosts (gas particles that are not evolved) are neighbours like any gas particle, with their
 /// imposed rho, hsml and u (f = 1 for the Balsara switch); they get no accelerations themselves,
 /// so a ghost wall exerts a net force on the gas (momentum is conserved only without ghosts).
@@ -36,14 +45,26 @@ namespace multizoom::sph {
 /// Which internal-energy equation (see above).
 enum class EnergyEquation { Symmetric, Asymmetric };
 
+/// The comoving factors of the force loop at one scale factor (see above); the default is the
+/// ordinary, non-comoving scheme (and takes the same code path as before they existed).
+struct ComovingFactors {
+  bool enabled = false;    ///< comoving variables
+  double hubble_a2 = 0.0;  ///< a^2 H(a): the Hubble flow's p_ij . x_ij is a^2 H |x_ij|^2
+  double fac_mu = 1.0;     ///< a^(3 (gamma - 1) / 2) / a: mu in the units of the entropic c~
+};
+
+/// The comoving factors at scale factor a with Hubble rate H(a) (internal units) and gamma.
+ComovingFactors comoving_factors(double a, double hubble, double gamma);
+
 /// Parameters of the force loop.
 struct ForceParams {
-  KernelType kernel = KernelType::CubicSpline;  ///< smoothing kernel (as for the densities)
-  double gamma = 5.0 / 3.0;                     ///< adiabatic index
-  double alpha = 1.0;                           ///< viscosity alpha (paper: 1)
-  double beta = 2.0;                            ///< viscosity beta (paper: 2)
-  bool balsara = false;                         ///< Balsara switch on the viscosity
+  KernelType kernel = KernelType::CubicSpline;        ///< smoothing kernel (as for the densities)
+  double gamma = 5.0 / 3.0;                           ///< adiabatic index
+  double alpha = 1.0;                                 ///< viscosity alpha (paper: 1)
+  double beta = 2.0;                                  ///< viscosity beta (paper: 2)
+  bool balsara = false;                               ///< Balsara switch on the viscosity
   EnergyEquation energy = EnergyEquation::Symmetric;  ///< form of du/dt
+  ComovingFactors comoving;                           ///< comoving runs (default: off)
 };
 
 /// What the force loop measured besides the forces.
