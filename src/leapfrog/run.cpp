@@ -108,10 +108,24 @@ bool has_gas(const Particles& p) {
   return false;
 }
 
-// Gravity, then SPH (densities, forces, du/dt) on the gas. `h_pred` > 0: the velocities and
+// How compute_forces predicts the half-step velocities and energies to the time of the forces
+// (h = 0: no prediction), and the scale factor there (comoving runs; docs/cosmology.md). Outside
+// comoving runs the three factors are one h / 2; in comoving runs they are the second half step's
+// kick, hydro kick and energy (int dt / a^2) factors.
+struct Prediction {
+  double h = 0.0;       // gravity (and, outside comoving runs, every) factor
+  double hydro = 0.0;   // hydro kick factor (comoving runs)
+  double energy = 0.0;  // entropic-energy factor (comoving runs)
+  double a = 1.0;       // scale factor at the force time (comoving runs)
+};
+
+// Gravity, then SPH (densities, forces, du/dt) on the gas. `pred.h` > 0: the velocities and
 // energies are at the half step and SPH sees them predicted to the full step (v + h/2 a,
 // u + h/2 du/dt with the previous rates), as the viscosity needs synchronous velocities.
-void compute_forces(Context& ctx, Particles& p, double h_pred = 0.0) {
+// Comoving runs: SPH on comoving positions and densities, with the momenta p as velocities and the
+// entropic energy u~ (sph::ComovingFactors at pred.a).
+void compute_forces(Context& ctx, Particles& p, const Prediction& pred = {}) {
+  const double h_pred = pred.h;
   {
     ScopedPhase t(ctx.timers, "gravity");
     if (ctx.c.gravity.enabled)
@@ -132,16 +146,32 @@ void compute_forces(Context& ctx, Particles& p, double h_pred = 0.0) {
       vy = p.vy;
       vz = p.vz;
       u = p.u;
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        p.vx[i] += h_pred * (p.ax[i] + p.hax[i]);
-        p.vy[i] += h_pred * (p.ay[i] + p.hay[i]);
-        p.vz[i] += h_pred * (p.az[i] + p.haz[i]);
-        p.u[i] = std::max(0.0, p.u[i] + h_pred * p.dudt[i]);
+      const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+      if (!ctx.bg) {
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+        for (std::ptrdiff_t i = 0; i < n; ++i) {
+          p.vx[i] += h_pred * (p.ax[i] + p.hax[i]);
+          p.vy[i] += h_pred * (p.ay[i] + p.hay[i]);
+          p.vz[i] += h_pred * (p.az[i] + p.haz[i]);
+          p.u[i] = std::max(0.0, p.u[i] + h_pred * p.dudt[i]);
+        }
+      } else {
+        const double kh = pred.hydro, ke = pred.energy;
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+        for (std::ptrdiff_t i = 0; i < n; ++i) {
+          p.vx[i] += h_pred * p.ax[i] + kh * p.hax[i];
+          p.vy[i] += h_pred * p.ay[i] + kh * p.hay[i];
+          p.vz[i] += h_pred * p.az[i] + kh * p.haz[i];
+          p.u[i] = std::max(0.0, p.u[i] + ke * p.dudt[i]);
+        }
       }
     }
     Periodicity per;
     if (ctx.c.periodic) per.box = ctx.box;
-    const auto st = sph::hydro_step(p, ctx.ghosts, per, ctx.c.hydro, ctx.hydro_ws);
+    sph::HydroParams hp = ctx.c.hydro;
+    if (ctx.bg)
+      hp.forces.comoving = sph::comoving_factors(pred.a, ctx.bg->hubble(pred.a), hp.forces.gamma);
+    const auto st = sph::hydro_step(p, ctx.ghosts, per, hp, ctx.hydro_ws);
     ctx.hydro_unconverged += st.density.not_converged;
     if (ctx.c.courant > 0) ctx.step_limit = ctx.c.courant * st.forces.min_H_over_vsig;
     if (h_pred > 0) {
@@ -154,7 +184,9 @@ void compute_forces(Context& ctx, Particles& p, double h_pred = 0.0) {
   ctx.have_forces = true;
 }
 
-void kick(Particles& p, double h, bool hydro) {
+// v += h a_grav, then (hydro) v += hk a_hydro and u += he du/dt: one h for all outside comoving
+// runs; in comoving runs the kick, hydro kick and entropic-energy (int dt / a^2) factors.
+void kick(Particles& p, double h, double hk, double he, bool hydro) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for simd schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
@@ -165,10 +197,10 @@ void kick(Particles& p, double h, bool hydro) {
   if (!hydro) return;
 #pragma omp parallel for simd schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    p.vx[i] += h * p.hax[i];
-    p.vy[i] += h * p.hay[i];
-    p.vz[i] += h * p.haz[i];
-    p.u[i] = std::max(0.0, p.u[i] + h * p.dudt[i]);
+    p.vx[i] += hk * p.hax[i];
+    p.vy[i] += hk * p.hay[i];
+    p.vz[i] += hk * p.haz[i];
+    p.u[i] = std::max(0.0, p.u[i] + he * p.dudt[i]);
   }
 }
 
@@ -287,18 +319,28 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
 
   ctx.hydro = c.hydro.enabled && has_gas(p);
   if (c.cosmology.enabled) {
-    if (ctx.hydro)
+    if (ctx.hydro && c.hydro.forces.balsara)
       throw InputError(
-          fmt::format("{}: cosmology.enabled: comoving SPH is not implemented yet; "
-                      "set hydro.enabled: false (gas then moves as collisionless "
-                      "matter)",
+          fmt::format("{}: hydro.balsara: the Balsara switch is not available in comoving "
+                      "runs (cosmology.enabled) yet",
+                      c.origin));
+    if (ctx.hydro && ctx.ghosts.size() > 0)
+      throw InputError(
+          fmt::format("{}: ghosts.file: SPH ghosts are not available in comoving runs "
+                      "(cosmology.enabled) yet",
                       c.origin));
     ctx.bg.emplace(c.cosmology.densities);
     if (!restarted) {
-      // GADGET's snapshot velocities u = sqrt(a) dx/dt to the momenta p = a^2 dx/dt = a^1.5 u.
-      const double f = std::pow(c.cosmology.a_begin(), 1.5);
+      // GADGET's snapshot velocities u = sqrt(a) dx/dt to the momenta p = a^2 dx/dt = a^1.5 u;
+      // with SPH, the physical internal energy u to the entropic energy u~ = a^(3 (gamma - 1)) u.
+      const double a0 = c.cosmology.a_begin();
+      const double f = std::pow(a0, 1.5);
       for (auto* v : {&p.vx, &p.vy, &p.vz})
         for (double& x : *v) x *= f;
+      if (ctx.hydro)
+        for (std::size_t i = 0; i < p.size(); ++i)
+          if (p.type[i] == static_cast<std::uint8_t>(Species::Gas))
+            p.u[i] = cosmology::entropic_energy(p.u[i], a0, c.hydro.forces.gamma);
     }
   }
   gravity::Params gp = c.gravity;
@@ -361,7 +403,9 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
     }
     morton_reorder(p, lo, size);
     ctx.force_time = state.time;
-    compute_forces(ctx, p);
+    Prediction start;
+    if (ctx.bg) start.a = c.cosmology.a_begin();
+    compute_forces(ctx, p, start);
     if (ctx.zoom) {
       ScopedPhase t(ctx.timers, "zoom record");
       ctx.zoom->record_initial(state.time, p);
@@ -389,11 +433,17 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
       // TimeGrid::tol() of it (a target near a grid point snaps to begin + k dt, e.g. 3 * 0.1 is
       // 0.30000000000000004), and users select snapshots by the time they asked for.
       if (ctx.bg) {
-        // Snapshot velocities in GADGET's convention u = p / a^1.5.
+        // Snapshot velocities in GADGET's convention u = p / a^1.5, the physical internal energy
+        // u = u~ / a^(3 (gamma - 1)); densities and smoothing lengths stay comoving.
         Particles out = p;
-        const double f = std::pow(ctx.a_of(grid.outputs[i]), -1.5);
+        const double a = ctx.a_of(grid.outputs[i]);
+        const double f = std::pow(a, -1.5);
         for (auto* v : {&out.vx, &out.vy, &out.vz})
           for (double& x : *v) x *= f;
+        if (ctx.hydro)
+          for (std::size_t k = 0; k < out.size(); ++k)
+            if (out.type[k] == static_cast<std::uint8_t>(Species::Gas))
+              out.u[k] = cosmology::physical_energy(out.u[k], a, c.hydro.forces.gamma);
         io::write_snapshot(name, out, write_info(ctx, grid.outputs[i]));
       } else {
         io::write_snapshot(name, p, write_info(ctx, grid.outputs[i]));
@@ -429,8 +479,11 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
                                         : grid.next_stop(state.time);
     const double h = t_next - state.time;
     // Kick and drift factors: h / 2, h, h / 2, or in comoving runs GADGET's integrals of dt / a
-    // and dt / a^2 over the half steps and the step (the scale factors from a_begin each time).
+    // (gravity), dt / a^(3 (gamma - 1)) (SPH accelerations), dt / a^2 (drift, and du~/dt over
+    // the half steps) (the scale factors from a_begin each time).
     double k0 = 0.5 * h, dr = h, k1 = 0.5 * h;
+    double hk0 = k0, hk1 = k1, e0 = k0, e1 = k1;
+    Prediction pred{0.5 * h, 0.5 * h, 0.5 * h, 1.0};
     if (ctx.bg) {
       const auto f =
           cosmology::kdk_factors(*ctx.bg, ctx.a_of(state.time), ctx.a_of(state.time + 0.5 * h),
@@ -438,10 +491,15 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
       k0 = f.kick0;
       dr = f.drift;
       k1 = f.kick1;
+      hk0 = f.hydro_kick0;
+      hk1 = f.hydro_kick1;
+      e0 = f.energy0;
+      e1 = f.energy1;
+      pred = {k1, hk1, e1, f.a1};
     }
     {
       ScopedPhase t(ctx.timers, "kick/drift");
-      kick(p, k0, ctx.hydro);
+      kick(p, k0, hk0, e0, ctx.hydro);
       drift(p, dr, ctx.box, c.periodic);
       drift(ctx.ghosts, h, ctx.box, c.periodic);
     }
@@ -450,10 +508,10 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
       ctx.zoom->after_drift(p);
     }
     ctx.force_time = t_next;
-    compute_forces(ctx, p, 0.5 * h);
+    compute_forces(ctx, p, pred);
     {
       ScopedPhase t(ctx.timers, "kick/drift");
-      kick(p, k1, ctx.hydro);
+      kick(p, k1, hk1, e1, ctx.hydro);
     }
     state.time = t_next;
     ++state.step;

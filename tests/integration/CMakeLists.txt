@@ -60,6 +60,12 @@ multizoom_integration_test(zeldovich_pancake TIMEOUT 900)
 multizoom_integration_test(identity_zoom TIMEOUT 900)
 # `multizoom zoom`: two levels of a 12^3 tilted pancake, split ICs, summary, resume (~15 s).
 multizoom_integration_test(zoom_pipeline TIMEOUT 900)
+# Comoving SPH: adiabatic expansion of lattices (LCDM with dark matter, EdS), an EdS glass against
+# its static counterpart, restart bit for bit (~50 s).
+multizoom_integration_test(comoving_gas TIMEOUT 900)
+# The Zel'dovich pancake with cold gas (comoving SPH), 73728 particles, 42 steps (~80 s on two
+# loaded shared cores, nearly all tree gravity).
+multizoom_integration_test(zeldovich_pancake_gas SCRIPT zeldovich_pancake ARGS gas TIMEOUT 900)
 
 # Issue 4 acceptance problems. The acceptance runs at full size are `long` (Sedov 40^3 to t = 0.05:
 # ~2 min; Evrard 2e4 particles to t = 3: ~10-25 min on two shared cores); the quick variants (a 24^3

@@ -632,6 +632,48 @@ def body():
     def _(d):
         return pipeline(d, "levels:\n  - {config: run.yaml}\n" + LEVEL2 +
                         ", set: [gravity.softning=0.1, output.dir=out2]}\n")
+    # --- comoving SPH: the combinations not available yet ---
+    def gas_ics(path):
+        with h5py.File(path, "w") as f:
+            h = f.create_group("Header")
+            counts = np.array([N, 0, 0, 0, 0, 0], dtype=np.uint64)
+            h.attrs["NumPart_ThisFile"] = counts
+            h.attrs["NumPart_Total"] = counts
+            h.attrs["MassTable"] = np.zeros(6)
+            h.attrs["BoxSize"] = 1.0
+            g = f.create_group("PartType0")
+            g["Coordinates"] = rng.uniform(0.05, 0.95, (N, 3))
+            g["Velocities"] = np.zeros((N, 3))
+            g["ParticleIDs"] = np.arange(1, N + 1, dtype=np.uint64)
+            g["Masses"] = np.full(N, 1.0 / N)
+            g["InternalEnergy"] = np.full(N, 1.0)
+            g["Density"] = np.full(N, 1.0)
+            g["SmoothingLength"] = np.full(N, 0.3)
+        return path
+
+    def comoving_config(d, **over):
+        gas_ics(f"{d}/ics.hdf5")
+        cfg = run_config(time={"dt": 0.001}, output={"dir": "out", "redshifts": [9]},
+                         cosmology={"enabled": True, "hubble0": 1.0, "z_begin": 10, "z_end": 9},
+                         **over)
+        c.write_config(f"{d}/run.yaml", cfg)
+        return f"{d}/run.yaml"
+
+    @case("comoving SPH with the Balsara switch", ["run.yaml", "hydro.balsara", "comoving"])
+    def _(d):
+        return ["run", comoving_config(d, hydro={"balsara": True})]
+
+    @case("comoving SPH with ghosts", ["run.yaml", "ghosts.file", "comoving"])
+    def _(d):
+        gas_ics(f"{d}/ghosts.hdf5")
+        return ["run", comoving_config(d, ghosts={"file": "ghosts.hdf5"})]
+
+    @case("comoving run with Courant steps", ["run.yaml", "time.courant", "comoving"])
+    def _(d):
+        cfg = comoving_config(d)
+        cfg_text = open(cfg).read().replace('"dt": 0.001', '"dt": 0.001, "courant": 0.2')
+        open(cfg, "w").write(cfg_text)
+        return ["run", cfg]
 
     failures = []
     for i, (name, setup, expected) in enumerate(cases):

@@ -16,9 +16,20 @@ velocities within 1% of the largest H0 A / k (the issue's 1%); y and z stay unpe
 the in-plane spacing (the tree's transverse force errors, ~0.1% of |a|, are all that moves them,
 growing like the displacement itself: measured 0.3% at z = 10, 1.3% at z = 4); and
 without the velocities (a wrong IC) the positions miss by far more (the test can fail).
+
+With the argument `gas` (ctest integration.zeldovich_pancake_gas): the same wave with cold gas,
+comoving SPH. omega_b = 0.15 of omega_m = 1; 16 planes of 48 x 48 gas particles offset by half a
+spacing in every direction from the dark matter, displaced and moving by the same Zel'dovich
+solution of their own Lagrangian positions; u = 0.01 (km/s)^2 at z = 45 (c ~ 0.1 km/s against
+flow velocities ~100 km/s, so pressure is negligible and both species follow the collisionless
+solution). The viscosity must see the Hubble flow: the gas converges in comoving coordinates from
+the start, but physically only where D A cos(k q) > 1/2 (z < 5 at the centre), so a viscosity on
+p_ij . x_ij alone would brake it early. Checks at z = 10 and 4: gas and dark-matter positions and
+velocities within 1% (as above), no drift across the planes.
 """
 
 import os
+import sys
 
 import h5py
 import numpy as np
@@ -31,52 +42,66 @@ H0 = 100.0
 K = 2 * np.pi / L
 
 
-def write_ics(path, with_velocity=True):
+OMEGA_B, U_GAS, NP_GAS = 0.15, 0.01, NP  # the gas run: baryon fraction, physical u at z = 45 in (km/s)^2
+
+
+def write_ics(path, with_velocity=True, gas=False, np_=NP):
+    """The planes of dark matter (and, with gas, as many gas particles offset by half a spacing in
+    every direction), np_^2 particles per plane; returns the Lagrangian positions of each
+    species."""
     qx = (np.arange(NX) + 0.5) * L / NX
-    qy = (np.arange(NP) + 0.5) * L / NP
+    qy = (np.arange(np_) + 0.5) * L / np_
     X, Y, Z = np.meshgrid(qx, qy, qy, indexing="ij")
     q = np.stack([X.ravel(), Y.ravel(), Z.ravel()], axis=1)
+    qs = {1: q}
+    if gas:
+        qs[0] = (q + np.array([L / NX, L / np_, L / np_]) / 2) % L
     a0 = 1 / 46
-    psi = -(A / K) * np.sin(K * q[:, 0])
-    pos = q.copy()
-    pos[:, 0] = (q[:, 0] + a0 * psi) % L
-    vel = np.zeros_like(pos)
-    if with_velocity:
-        vel[:, 0] = H0 * psi
     n = len(q)
     rho = 3 * H0 ** 2 / (8 * np.pi * 43.00917) * 1.0  # omega_m = 1 of the critical density
+    fb = OMEGA_B if gas else 0.0
     with h5py.File(path, "w") as f:
         h = f.create_group("Header")
-        h.attrs["NumPart_ThisFile"] = np.array([0, n, 0, 0, 0, 0], dtype=np.uint64)
-        h.attrs["NumPart_Total"] = np.array([0, n, 0, 0, 0, 0], dtype=np.uint64)
+        counts = np.array([n if gas else 0, n, 0, 0, 0, 0], dtype=np.uint64)
+        h.attrs["NumPart_ThisFile"] = counts
+        h.attrs["NumPart_Total"] = counts
         h.attrs["MassTable"] = np.zeros(6)
         h.attrs["BoxSize"] = L
         h.attrs["Time"] = a0
         h.attrs["Redshift"] = 45.0
-        g = f.create_group("PartType1")
-        g["Coordinates"] = pos
-        g["Velocities"] = vel
-        g["ParticleIDs"] = np.arange(1, n + 1, dtype=np.uint64)
-        g["Masses"] = np.full(n, rho * L ** 3 / n)
-    return q
+        for t, qt in qs.items():
+            psi = -(A / K) * np.sin(K * qt[:, 0])
+            pos = qt.copy()
+            pos[:, 0] = (qt[:, 0] + a0 * psi) % L
+            vel = np.zeros_like(pos)
+            if with_velocity:
+                vel[:, 0] = H0 * psi
+            g = f.create_group(f"PartType{t}")
+            g["Coordinates"] = pos
+            g["Velocities"] = vel
+            g["ParticleIDs"] = np.arange(1, n + 1, dtype=np.uint64) + (n if t == 0 else 0)
+            g["Masses"] = np.full(n, rho * L ** 3 / n * (fb if t == 0 else 1 - fb))
+            if t == 0:
+                g["InternalEnergy"] = np.full(n, U_GAS)
+    return qs
 
 
-def config(d, ics, name):
+def config(d, ics, name, gas=False):
     return c.write_config(os.path.join(d, f"{name}.yaml"), {
         "ics": {"file": ics},
         "box": {"periodic": True},
         "units": lg.UNITS,
-        "cosmology": {"enabled": True, "omega_m": 1.0, "omega_lambda": 0.0, "omega_b": 0.0,
-                      "z_begin": 45, "z_end": 4},
+        "cosmology": {"enabled": True, "omega_m": 1.0, "omega_lambda": 0.0,
+                      "omega_b": OMEGA_B if gas else 0.0, "z_begin": 45, "z_end": 4},
         "time": {"dt": 2 * lg.DT},
         "output": {"dir": os.path.join(d, name), "redshifts": [10, 4]},
         "gravity": {"softening": 0.02, "opening_angle": 0.5},
-        "hydro": {"enabled": False},
+        "hydro": {"enabled": gas},
         "threads": 2})
 
 
-def errors(path, q):
-    p = c.read_particles(path, 1)
+def errors(path, q, ptype=1):
+    p = c.read_particles(path, ptype)
     a = c.header(path)["Time"]
     psi = -(A / K) * np.sin(K * q[:, 0])
     dx = (p["Coordinates"][:, 0] - (q[:, 0] + a * psi) + L / 2) % L - L / 2
@@ -88,8 +113,10 @@ def errors(path, q):
 
 def body():
     exe, data, scratch = c.args()
+    if sys.argv[4:] == ["gas"]:
+        return gas(exe, scratch)
     ics = os.path.join(scratch, "ics.hdf5")
-    q = write_ics(ics)
+    q = write_ics(ics)[1]
     c.run_ok([exe, "run", config(scratch, ics, "run")])
     for i, z in enumerate((10, 4)):
         a, ex, ev, eyz = errors(os.path.join(scratch, "run", f"snapshot_{i:04d}.hdf5"), q)
@@ -103,6 +130,21 @@ def body():
     _, ex, ev, _ = errors(os.path.join(scratch, "bad", "snapshot_0001.hdf5"), q)
     print(f"without the initial velocities: position error {ex:.2f}")
     c.check(ex > 0.1, "a run without the growing-mode velocities also passed")
+
+
+def gas(exe, scratch):
+    """Cold gas and dark matter, comoving SPH (the script's argument `gas`)."""
+    gas_ics = os.path.join(scratch, "gas_ics.hdf5")
+    qs = write_ics(gas_ics, gas=True, np_=NP_GAS)
+    c.run_ok([exe, "run", config(scratch, gas_ics, "gas", gas=True)])
+    for i, z in enumerate((10, 4)):
+        snap = os.path.join(scratch, "gas", f"snapshot_{i:04d}.hdf5")
+        for t, name in ((0, "gas"), (1, "dark matter")):
+            a, ex, ev, eyz = errors(snap, qs[t], t)
+            print(f"z = {z}, {name} (gas run): max position error {ex:.2e}, velocity error "
+                  f"{ev:.2e}, y-z drift {eyz:.1e} Mpc/h")
+            c.check(ex < 0.01 and ev < 0.01, f"z = {z}, {name}: errors {ex:.3g}, {ev:.3g} above 1%")
+            c.check(eyz < 0.03 * L / NP_GAS, f"z = {z}, {name}: particles drift ({eyz})")
 
 
 if __name__ == "__main__":
