@@ -53,6 +53,12 @@ config::Section replay_schema() {
   s.keys.push_back(key("inflow_dispersion", Kind::Double, "1.0",
                        "velocity dispersion of split inflow clumps, in units of the virial one",
                        0.0, 10.0));
+  s.keys.push_back(key("source_softening", Kind::String, "child",
+                       "softening of the near sources' gravity: child (no spurious pull across "
+                       "the faces, docs/multizoom.md) or parent"));
+  s.keys.push_back(key("split_sources", Kind::Bool, "true",
+                       "split the near sources by refine (sub-lattice, as the ghosts) before "
+                       "computing their gravity"));
   s.keys.push_back(
       key("seed", Kind::Int, "1", "seed of the random rotations and dispersions", 0, 9.0e18));
   return s;
@@ -112,6 +118,12 @@ ReplayParams parse_replay(const YAML::Node& s, const std::string& origin,
         fmt::format("{}: replay.spatial_interpolation: '{}' is not one of cic, cubic", origin, si));
   r.cubic = si == "cubic";
   r.inflow_dispersion = s["inflow_dispersion"].as<double>();
+  const std::string ss = s["source_softening"].as<std::string>();
+  if (ss != "child" && ss != "parent")
+    throw InputError(
+        fmt::format("{}: replay.source_softening: '{}' is not one of child, parent", origin, ss));
+  r.source_child_softening = ss == "child";
+  r.split_sources = s["split_sources"].as<bool>();
   r.seed = s["seed"].as<std::uint64_t>();
   return r;
 }

@@ -76,7 +76,7 @@ Replay::Replay(const ReplayParams& prm, const gravity::Params& gp) : prm_(prm) {
   split_.dm_density = header_.mean_density;
   split_.seed = prm.seed;
   gravity::Params np = gp;
-  np.softening = header_.parent_softening;
+  if (!prm.source_child_softening) np.softening = header_.parent_softening;
   np.enabled = true;
   near_solver_ = gravity::make_solver(np);
   if (gp.box > 0) box_ = {gp.box, gp.box, gp.box};
@@ -90,7 +90,7 @@ void Replay::add_external(double t, const double* x, const double* y, const doub
   std::size_t k0 = static_cast<std::size_t>(
       std::upper_bound(times_.begin(), times_.end(), t + tol) - times_.begin());
   k0 = k0 == 0 ? 0 : k0 - 1;
-  const Particles& s = step(k0).sources;
+  const Particles& s = sources(k0);
   if (s.size() == 0) return;
   // Positions drifted from the record at their recorded velocities.
   const double dt = t - times_[k0];
@@ -117,6 +117,18 @@ void Replay::add_external(double t, const double* x, const double* y, const doub
     ay[i] += by_[i];
     az[i] += bz_[i];
   }
+}
+
+const Particles& Replay::sources(std::size_t k) {
+  if (!prm_.split_sources || prm_.refine == 1) return step(k).sources;
+  if (split_k_ != k) {
+    // The same stream at every record keeps each source's children in the same arrangement;
+    // children move with their parent (its recorded velocity), IDs are not used.
+    std::uint64_t id = 0;
+    split_src_ = split_particles(step(k).sources, {}, split_, 0, false, id);
+    split_k_ = k;
+  }
+  return split_src_;
 }
 
 std::optional<std::size_t> Replay::record_at(double t, double tol) const {

@@ -51,8 +51,8 @@ struct BoundaryStep {
   /// SPH gradients of the ghosts: 6 per ghost, grad rho then grad u.
   std::vector<double> ghost_grad;
   /// Near sources: every particle outside the region within source_shell of it. Their gravity is
-  /// not in `tidal`; the child computes it directly (with the parent's softening), so that the
-  /// grid holds only a field that is smooth on the grid's scale.
+  /// not in `tidal`; the child computes it directly (replay.source_softening, split by refine), so
+  /// that the grid holds only a field that is smooth on the grid's scale.
   Particles sources;
 };
 

@@ -35,9 +35,11 @@ struct ReplayParams {
   std::filesystem::path dir;  ///< folder of the parent's boundary files (absolute)
   int refine = 8;             ///< children per parent particle (1, 8, 27, ...)
   TimeInterpolation interpolation = TimeInterpolation::Linear;  ///< tidal field in time
-  bool cubic = false;              ///< cubic (else cloud-in-cell) interpolation in space
-  double inflow_dispersion = 1.0;  ///< virial fraction of the inflow clumps' dispersion
-  std::uint64_t seed = 1;          ///< seed of the splitting
+  bool cubic = false;                  ///< cubic (else cloud-in-cell) interpolation in space
+  double inflow_dispersion = 1.0;      ///< virial fraction of the inflow clumps' dispersion
+  bool source_child_softening = true;  ///< near sources with the child's softening (else parent's)
+  bool split_sources = true;           ///< near sources split by refine like the ghosts
+  std::uint64_t seed = 1;              ///< seed of the splitting
 };
 
 /// The `record` section of the configuration schema.

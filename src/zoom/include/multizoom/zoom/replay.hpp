@@ -30,8 +30,9 @@ struct FlowTotals {
 /// A recording opened for replay.
 class Replay {
  public:
-  /// Opens the boundary files of `prm.dir`; `gp` (the child's gravity, its softening replaced by
-  /// the parent's) computes the near sources' gravity and G sizes the inflow dispersion. Throws
+  /// Opens the boundary files of `prm.dir`; `gp` (the child's gravity; its softening replaced by
+  /// the parent's with replay.source_softening: parent) computes the near sources' gravity and G
+  /// sizes the inflow dispersion. Throws
   /// InputError naming the folder or file when there is no valid, consistent recording.
   Replay(const ReplayParams& prm, const gravity::Params& gp);
   ~Replay();
@@ -63,6 +64,7 @@ class Replay {
 
  private:
   const io::BoundaryStep& step(std::size_t k);
+  const Particles& sources(std::size_t k);  // record k's near sources, split when asked
   ReplayParams prm_;
   SplitParams split_;
   io::BoundaryHeader header_;
@@ -73,7 +75,9 @@ class Replay {
   std::vector<std::filesystem::path> files_;
   std::map<std::size_t, std::vector<io::BoundaryStep>> cache_;  // loaded files (at most 3)
   std::vector<std::size_t> cache_order_;
-  std::unique_ptr<gravity::Solver> near_solver_;          // the parent's softening
+  std::unique_ptr<gravity::Solver> near_solver_;  // the child's (or parent's) softening
+  Particles split_src_;                           // near sources of record split_k_
+  std::size_t split_k_ = static_cast<std::size_t>(-1);
   std::array<double, 3> box_{};                           // periodic box (0: isolated)
   std::vector<double> sx_, sy_, sz_, bx_, by_, bz_, bp_;  // scratch of the near sources
 };
