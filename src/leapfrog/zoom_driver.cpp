@@ -41,7 +41,9 @@ ZoomDriver::ZoomDriver(const RunConfig& c, const gravity::Solver& solver,
     gravity::Params gp = c.gravity;
     gp.G = c.units.G;
     if (c.periodic) gp.box = box[0];
-    replay_ = std::make_unique<zoom::Replay>(c.replay, gp);
+    zoom::ReplayParams rp = c.replay;
+    if (!c.hydro.enabled) rp.outflow_margin = 0;  // the margin is for SPH (docs/multizoom.md)
+    replay_ = std::make_unique<zoom::Replay>(rp, gp);
     const auto& h = replay_->header();
     const auto& t = replay_->times();
     const double tol = 1e-9 * std::max(1.0, std::abs(c.t_begin));
@@ -113,7 +115,7 @@ void ZoomDriver::start_fresh(Particles& p, Particles& ghosts, double t) {
   if (replay_) {
     const std::size_t before = p.size();
     zoom::FlowTotals dropped;
-    replay_->remove_outside(p, dropped);
+    replay_->remove_outside(p, dropped, true);
     if (p.size() != before)
       std::fprintf(stderr, "note: %zu initial particles outside the replayed region dropped\n",
                    before - p.size());

@@ -59,6 +59,10 @@ config::Section replay_schema() {
   s.keys.push_back(key("split_sources", Kind::Bool, "true",
                        "split the near sources by refine (sub-lattice, as the ghosts) before "
                        "computing their gravity"));
+  s.keys.push_back(key("outflow_margin", Kind::Double, "0.25",
+                       "gas leaving the region is removed once beyond this many of its support H "
+                       "outside (0: at the face, the paper)",
+                       0.0, 4.0));
   s.keys.push_back(
       key("seed", Kind::Int, "1", "seed of the random rotations and dispersions", 0, 9.0e18));
   return s;
@@ -124,6 +128,7 @@ ReplayParams parse_replay(const YAML::Node& s, const std::string& origin,
         fmt::format("{}: replay.source_softening: '{}' is not one of child, parent", origin, ss));
   r.source_child_softening = ss == "child";
   r.split_sources = s["split_sources"].as<bool>();
+  r.outflow_margin = s["outflow_margin"].as<double>();
   r.seed = s["seed"].as<std::uint64_t>();
   return r;
 }

@@ -21,6 +21,19 @@ double periodic_distance(const Region& r, const Periodicity& per, double x, doub
   return std::sqrt(d2);
 }
 
+double face_distance(const Region& r, double x, double y, double z) {
+  const double p[3] = {x, y, z};
+  double d = INFINITY;
+  for (int a = 0; a < 3; ++a) d = std::min({d, p[a] - r.lo[a], r.lo[a] + r.size - p[a]});
+  return d;
+}
+
+double own_side(const Particles& p, std::size_t i, double mean_density) {
+  const bool gas = p.type[i] == static_cast<std::uint8_t>(Species::Gas) && p.rho[i] > 0;
+  const double rho = gas ? p.rho[i] : mean_density;
+  return rho > 0 ? std::cbrt(p.mass[i] / rho) : 0.0;
+}
+
 Recorder::Recorder(const RecordParams& prm, io::BoundaryHeader header, std::filesystem::path dir,
                    const gravity::Solver& solver, sph::KernelType kernel, const Periodicity& per,
                    std::size_t n_particles)
@@ -121,6 +134,11 @@ RecordStats Recorder::record(std::uint64_t step, double time, const Particles& p
     if (region_.contains(p.x[i], p.y[i], p.z[i])) {
       now_inside.push_back(p.id[i]);
       if (!std::binary_search(inside_ids_.begin(), inside_ids_.end(), p.id[i])) inflow.push_back(i);
+      // Also a near source when within its own volume's side of a face: split in the child, its
+      // children outside tile the outside of the face (as the ghosts do; replay.cpp).
+      if (header_.source_shell > 0 &&
+          face_distance(region_, p.x[i], p.y[i], p.z[i]) < own_side(p, i, header_.mean_density))
+        near.push_back(i);
     } else if (header_.source_shell > 0 &&
                periodic_distance(region_, per_, p.x[i], p.y[i], p.z[i]) < header_.source_shell) {
       near.push_back(i);

@@ -120,12 +120,21 @@ void Replay::add_external(double t, const double* x, const double* y, const doub
 }
 
 const Particles& Replay::sources(std::size_t k) {
-  if (!prm_.split_sources || prm_.refine == 1) return step(k).sources;
   if (split_k_ != k) {
-    // The same stream at every record keeps each source's children in the same arrangement;
-    // children move with their parent (its recorded velocity), IDs are not used.
-    std::uint64_t id = 0;
-    split_src_ = split_particles(step(k).sources, {}, split_, 0, false, id);
+    // The record also holds the particles inside within their own volume's side of a face:
+    // unsplit they are the child's own matter and are left out; split, the children outside of
+    // both kinds tile the outside of every face (as the ghosts). The same stream at every record
+    // keeps each source's children in the same arrangement; children move with their parent (its
+    // recorded velocity); IDs are not used.
+    if (!prm_.split_sources || prm_.refine == 1) {
+      split_src_ = step(k).sources;
+    } else {
+      std::uint64_t id = 0;
+      split_src_ = split_particles(step(k).sources, {}, split_, 0, false, id);
+    }
+    keep_if(split_src_, [&](std::size_t i) {
+      return !region_.contains(split_src_.x[i], split_src_.y[i], split_src_.z[i]);
+    });
     split_k_ = k;
   }
   return split_src_;
@@ -223,10 +232,17 @@ std::size_t Replay::insert_inflow(std::size_t k, Particles& p, std::uint64_t& ne
   return add.size();
 }
 
-std::size_t Replay::remove_outside(Particles& p, FlowTotals& totals) const {
+std::size_t Replay::remove_outside(Particles& p, FlowTotals& totals, bool at_face) const {
   const std::size_t n = p.size();
   keep_if(p, [&](std::size_t i) {
     if (region_.contains(p.x[i], p.y[i], p.z[i])) return true;
+    // Gas within outflow_margin of its support H outside stays (evolved, among the ghosts):
+    // removed at the face, a particle leaves a hole that nothing refills and the boundary
+    // becomes a sink (docs/multizoom.md).
+    if (!at_face && prm_.outflow_margin > 0 &&
+        p.type[i] == static_cast<std::uint8_t>(Species::Gas) &&
+        region_.distance(p.x[i], p.y[i], p.z[i]) < prm_.outflow_margin * p.hsml[i])
+      return true;
     totals.out_n += 1;
     totals.out_mass += p.mass[i];
     return false;

@@ -60,6 +60,8 @@ multizoom_integration_test(zeldovich_pancake TIMEOUT 900)
 multizoom_integration_test(identity_zoom TIMEOUT 900)
 # `multizoom zoom`: two levels of a 12^3 tilted pancake, split ICs, summary, resume (~15 s).
 multizoom_integration_test(zoom_pipeline TIMEOUT 900)
+# A zoom of a static medium: no leak at the faces (~15 s).
+multizoom_integration_test(zoom_static TIMEOUT 900)
 # Comoving SPH: adiabatic expansion of lattices (LCDM with dark matter, EdS), an EdS glass against
 # its static counterpart, restart bit for bit (~50 s).
 multizoom_integration_test(comoving_gas TIMEOUT 900)

@@ -39,7 +39,8 @@ struct ReplayParams {
   double inflow_dispersion = 1.0;      ///< virial fraction of the inflow clumps' dispersion
   bool source_child_softening = true;  ///< near sources with the child's softening (else parent's)
   bool split_sources = true;           ///< near sources split by refine like the ghosts
-  std::uint64_t seed = 1;              ///< seed of the splitting
+  double outflow_margin = 0.25;  ///< gas is removed beyond this many H outside (0: at the face)
+  std::uint64_t seed = 1;        ///< seed of the splitting
 };
 
 /// The `record` section of the configuration schema.

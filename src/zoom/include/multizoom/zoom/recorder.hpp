@@ -75,5 +75,9 @@ class Recorder {
 
 /// Distance from (x, y, z) to the region with minimum images along the periodic axes of `per`.
 double periodic_distance(const Region& r, const Periodicity& per, double x, double y, double z);
+/// Distance from a point inside the region to its nearest face.
+double face_distance(const Region& r, double x, double y, double z);
+/// The side (m / rho)^(1/3) of particle i's own volume (dark matter: rho = mean_density).
+double own_side(const Particles& p, std::size_t i, double mean_density);
 
 }  // namespace multizoom::zoom

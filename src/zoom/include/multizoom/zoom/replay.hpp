@@ -59,8 +59,10 @@ class Replay {
   /// to p; new IDs from next_id. Returns the number inserted.
   std::size_t insert_inflow(std::size_t k, Particles& p, std::uint64_t& next_id,
                             FlowTotals& totals);
-  /// Removes the particles of p outside the region (order kept); returns the number removed.
-  std::size_t remove_outside(Particles& p, FlowTotals& totals) const;
+  /// Removes the particles of p outside the region (order kept), gas only once beyond
+  /// outflow_margin times its H (all at the face with at_face: the initial cut); returns the
+  /// number removed.
+  std::size_t remove_outside(Particles& p, FlowTotals& totals, bool at_face = false) const;
 
  private:
   const io::BoundaryStep& step(std::size_t k);
