@@ -68,6 +68,9 @@ multizoom_integration_test(comoving_gas TIMEOUT 900)
 # The Zel'dovich pancake with cold gas (comoving SPH), 73728 particles, 42 steps (~80 s on two
 # loaded shared cores, nearly all tree gravity).
 multizoom_integration_test(zeldovich_pancake_gas SCRIPT zeldovich_pancake ARGS gas TIMEOUT 900)
+# The pancake zoom acceptance (examples/pancake, both cases at the paper's resolutions, 25^3 / 50^3
+# and 32^3 / 64^3; ~20 min on two cores).
+multizoom_integration_test(pancake_zoom_acceptance SCRIPT pancake_zoom ARGS paper LABELS long TIMEOUT 7200)
 
 # Issue 4 acceptance problems. The acceptance runs at full size are `long` (Sedov 40^3 to t = 0.05:
 # ~2 min; Evrard 2e4 particles to t = 3: ~10-25 min on two shared cores); the quick variants (a 24^3
