@@ -35,8 +35,11 @@ void write_vec1(hid_t g, const char* name, const std::vector<T>& v, hid_t mem, h
 }
 
 // Concatenates the particle sets of the steps into one group with per-step offsets.
+// `lean`: only what gravity and splitting need (positions, velocities, masses, densities, IDs,
+// types), as for the near sources.
 void write_sets(hid_t file, const char* group, std::span<const BoundaryStep> steps,
-                Particles BoundaryStep::*set, std::vector<double> BoundaryStep::*grad) {
+                Particles BoundaryStep::*set, std::vector<double> BoundaryStep::*grad,
+                bool lean = false) {
   Particles all;
   std::vector<double> grads;
   std::vector<std::uint64_t> offsets{0};
@@ -60,17 +63,18 @@ void write_sets(hid_t file, const char* group, std::span<const BoundaryStep> ste
   write_vec1(g.get(), "Offsets", offsets, H5T_NATIVE_UINT64, H5T_STD_U64LE);
   write_vec3(g.get(), "Coordinates", all, &Particles::x, &Particles::y, &Particles::z, idx);
   write_vec3(g.get(), "Velocities", all, &Particles::vx, &Particles::vy, &Particles::vz, idx);
+  write_vec1(g.get(), "Masses", all.mass, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+  write_vec1(g.get(), "Density", all.rho, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
+  write_vec1(g.get(), "ParticleIDs", all.id, H5T_NATIVE_UINT64, H5T_STD_U64LE);
+  write_vec1(g.get(), "ParticleType", all.type, H5T_NATIVE_UINT8, H5T_STD_U8LE);
+  if (lean) return;
   write_vec3(g.get(), "Acceleration", all, &Particles::ax, &Particles::ay, &Particles::az, idx);
   write_vec3(g.get(), "HydroAcceleration", all, &Particles::hax, &Particles::hay, &Particles::haz,
              idx);
-  write_vec1(g.get(), "Masses", all.mass, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
   write_vec1(g.get(), "InternalEnergy", all.u, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
-  write_vec1(g.get(), "Density", all.rho, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
   write_vec1(g.get(), "SmoothingLength", all.hsml, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
   write_vec1(g.get(), "DuDt", all.dudt, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
-  write_vec1(g.get(), "ParticleIDs", all.id, H5T_NATIVE_UINT64, H5T_STD_U64LE);
   write_vec1(g.get(), "ParentIDs", all.parent_id, H5T_NATIVE_UINT64, H5T_STD_U64LE);
-  write_vec1(g.get(), "ParticleType", all.type, H5T_NATIVE_UINT8, H5T_STD_U8LE);
   write_vec1(g.get(), "Phase", all.phase, H5T_NATIVE_UINT8, H5T_STD_U8LE);
   if (grad)
     h5::write_chunked(g.get(), "Gradients", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, grads.data(),
@@ -79,7 +83,7 @@ void write_sets(hid_t file, const char* group, std::span<const BoundaryStep> ste
 
 void read_sets(hid_t file, const char* group, const std::string& name,
                std::vector<BoundaryStep>& steps, Particles BoundaryStep::*set,
-               std::vector<double> BoundaryStep::*grad) {
+               std::vector<double> BoundaryStep::*grad, bool lean = false) {
   if (!h5::exists(file, group))
     throw InputError(fmt::format("{}: group /{} is missing", name, group));
   h5::Handle g = h5::open_group(file, group);
@@ -97,15 +101,21 @@ void read_sets(hid_t file, const char* group, const std::string& name,
       if (!std::isfinite(x)) throw InputError(fmt::format("{}/{}: non-finite value", what, ds));
     return v;
   };
-  const auto pos = vec("Coordinates", 3), vel = vec("Velocities", 3), acc = vec("Acceleration", 3),
-             hacc = vec("HydroAcceleration", 3), mass = vec("Masses", 1),
-             u = vec("InternalEnergy", 1), rho = vec("Density", 1),
-             hsml = vec("SmoothingLength", 1), dudt = vec("DuDt", 1);
+  // A lean set (the near sources) has no accelerations, energies, smoothing lengths, parent IDs
+  // or phases: they read as zero.
+  auto full = [&](const char* ds, std::size_t cols) {
+    return lean ? std::vector<double>(n * cols, 0.0) : vec(ds, cols);
+  };
+  const auto pos = vec("Coordinates", 3), vel = vec("Velocities", 3), acc = full("Acceleration", 3),
+             hacc = full("HydroAcceleration", 3), mass = vec("Masses", 1),
+             u = full("InternalEnergy", 1), rho = vec("Density", 1),
+             hsml = full("SmoothingLength", 1), dudt = full("DuDt", 1);
   const auto gr = grad ? vec("Gradients", 6) : std::vector<double>{};
   const auto ids = h5::read_u64(g.get(), "ParticleIDs", what);
-  const auto par = h5::read_u64(g.get(), "ParentIDs", what);
+  const auto par =
+      lean ? std::vector<std::uint64_t>(n, 0) : h5::read_u64(g.get(), "ParentIDs", what);
   const auto type = h5::read_u8(g.get(), "ParticleType", what);
-  const auto phase = h5::read_u8(g.get(), "Phase", what);
+  const auto phase = lean ? std::vector<std::uint8_t>(n, 0) : h5::read_u8(g.get(), "Phase", what);
   if (ids.size() != n || par.size() != n || type.size() != n || phase.size() != n)
     throw InputError(
         fmt::format("{}: ParticleIDs, ParentIDs, ParticleType or Phase has a length "
@@ -186,7 +196,8 @@ void write_boundary_file(const std::filesystem::path& file, const BoundaryHeader
       h5::write_attr(g, "NumSteps", static_cast<std::int64_t>(steps.size()));
       h5::write_attr(g, "Layout",
                      "Tidal/Acceleration [step, node, 3] float32, node = (i G + j) G + k at "
-                     "RegionLo + (i, j, k) RegionSize / (G - 1); Inflow and Ghosts: particle "
+                     "RegionLo + (i, j, k) RegionSize / (G - 1); Inflow, Ghosts and Sources "
+                     "(positions, velocities, masses, densities, IDs, types only): particle "
                      "datasets concatenated over steps, step s in rows Offsets[s]..Offsets[s+1]");
     }
     std::vector<std::uint64_t> step_no;
@@ -212,7 +223,7 @@ void write_boundary_file(const std::filesystem::path& file, const BoundaryHeader
     }
     write_sets(f.get(), "Inflow", steps, &BoundaryStep::inflow, &BoundaryStep::inflow_grad);
     write_sets(f.get(), "Ghosts", steps, &BoundaryStep::ghosts, &BoundaryStep::ghost_grad);
-    write_sets(f.get(), "Sources", steps, &BoundaryStep::sources, nullptr);
+    write_sets(f.get(), "Sources", steps, &BoundaryStep::sources, nullptr, true);
     h5::commit(f, tmp, final_path);
   } catch (...) {
     std::error_code ec;
@@ -302,7 +313,7 @@ std::vector<BoundaryStep> read_boundary_steps(const std::filesystem::path& file)
                           tidal.begin() + static_cast<std::ptrdiff_t>(per * (i + 1)));
   read_sets(f.get(), "Inflow", name, steps, &BoundaryStep::inflow, &BoundaryStep::inflow_grad);
   read_sets(f.get(), "Ghosts", name, steps, &BoundaryStep::ghosts, &BoundaryStep::ghost_grad);
-  read_sets(f.get(), "Sources", name, steps, &BoundaryStep::sources, nullptr);
+  read_sets(f.get(), "Sources", name, steps, &BoundaryStep::sources, nullptr, true);
   return steps;
 }
 

@@ -24,6 +24,10 @@ config::Section record_schema() {
   s.keys.push_back(key("flush_steps", Kind::Int, "64",
                        "recorded steps per boundary file (also flushed at every checkpoint)", 1,
                        1e9));
+  s.keys.push_back(key("flush_mib", Kind::Double, "64",
+                       "a boundary file is also written once the pending records hold this many "
+                       "MiB (bounds the parent's and the replay's memory)",
+                       0.0, 1e6, true));
   s.keys.push_back(key("ghost_margin", Kind::Double, "1.0",
                        "ghosts: gas outside the region within margin times its support H", 0.0,
                        10.0, true));
@@ -91,6 +95,7 @@ RecordParams parse_record(const YAML::Node& s, const std::string& origin) {
     throw InputError(
         fmt::format("{}: record.grid: 1 node cannot be interpolated (0 or >= 2)", origin));
   r.flush_steps = s["flush_steps"].as<std::int64_t>();
+  r.flush_mib = s["flush_mib"].as<double>();
   r.ghost_margin = s["ghost_margin"].as<double>();
   r.source_shell = s["source_shell"].as<double>();
   return r;

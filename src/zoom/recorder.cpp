@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "multizoom/core/error.hpp"
 #include "multizoom/zoom/gradients.hpp"
@@ -97,6 +98,7 @@ void Recorder::start(const Particles& p) {
   std::error_code ec;
   for (const auto& f : io::list_boundary_files(dir_)) std::filesystem::remove(f, ec);
   pending_.clear();
+  pending_bytes_ = 0;
   remember_inside(p);
 }
 
@@ -113,6 +115,7 @@ void Recorder::resume(std::uint64_t step, const Particles& p) {
     if (steps.front() > step) std::filesystem::remove(f, ec);
   }
   pending_.clear();
+  pending_bytes_ = 0;
   remember_inside(p);
 }
 
@@ -239,8 +242,16 @@ RecordStats Recorder::record(std::uint64_t step, double time, const Particles& p
       }
   }
   RecordStats st{inflow.size(), ghosts.size()};
+  // Bytes held until the flush (and, per file, by the replay's cache): particles at their
+  // in-memory size, gradients, the grid.
+  constexpr std::size_t per_particle = std::size(kDoubleFields) * sizeof(double) + 2 * 8 + 2;
+  pending_bytes_ += (rec.inflow.size() + rec.ghosts.size() + rec.sources.size()) * per_particle +
+                    (rec.inflow_grad.size() + rec.ghost_grad.size()) * sizeof(double) +
+                    rec.tidal.size() * sizeof(float);
   pending_.push_back(std::move(rec));
-  if (static_cast<std::int64_t>(pending_.size()) >= prm_.flush_steps) flush();
+  if (static_cast<std::int64_t>(pending_.size()) >= prm_.flush_steps ||
+      pending_bytes_ >= static_cast<std::size_t>(prm_.flush_mib * 1048576.0))
+    flush();
   return st;
 }
 
@@ -248,6 +259,7 @@ void Recorder::flush() {
   if (pending_.empty()) return;
   io::write_boundary_file(dir_ / io::boundary_file_name(pending_.front().step), header_, pending_);
   pending_.clear();
+  pending_bytes_ = 0;
 }
 
 }  // namespace multizoom::zoom

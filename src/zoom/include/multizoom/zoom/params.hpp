@@ -19,6 +19,7 @@ struct RecordParams {
   double size = 0;                 ///< region side
   int grid = 0;                    ///< tidal nodes per side (0: from the mean particle spacing)
   std::int64_t flush_steps = 64;   ///< steps per boundary file (also flushed at checkpoints)
+  double flush_mib = 64;           ///< ... or fewer, once the pending records hold this many MiB
   double ghost_margin = 1.0;       ///< ghosts: gas within margin * H of the region
   double source_shell = 2.0;       ///< near sources: within this many grid spacings (0: off)
 };

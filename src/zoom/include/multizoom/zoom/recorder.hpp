@@ -68,6 +68,7 @@ class Recorder {
   Region region_;
   std::vector<std::uint64_t> inside_ids_;  // sorted IDs inside at the last record
   std::vector<io::BoundaryStep> pending_;
+  std::size_t pending_bytes_ = 0;     // in-memory size of pending_ (estimate)
   std::vector<double> nx_, ny_, nz_;  // grid node positions
   // Scratch of the record (kept to avoid reallocation).
   std::vector<double> sx_, sy_, sz_, sm_, ax_, ay_, az_, pot_;
