@@ -69,7 +69,7 @@ multizoom_integration_test(comoving_gas TIMEOUT 900)
 # loaded shared cores, nearly all tree gravity).
 multizoom_integration_test(zeldovich_pancake_gas SCRIPT zeldovich_pancake ARGS gas TIMEOUT 900)
 # The pancake zoom acceptance (examples/pancake, both cases at the paper's resolutions, 25^3 / 50^3
-# and 32^3 / 64^3; ~20 min on two cores).
+# and 32^3 / 64^3; ~10 min on two cores).
 multizoom_integration_test(pancake_zoom_acceptance SCRIPT pancake_zoom ARGS paper LABELS long TIMEOUT 7200)
 
 # Issue 4 acceptance problems. The acceptance runs at full size are `long` (Sedov 40^3 to t = 0.05:
