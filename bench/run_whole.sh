@@ -17,22 +17,9 @@ methods=${METHODS:-direct tree}
 dt=0.002
 n=1024
 
-if [[ -n "${MULTIZOOM:-}" ]]; then
-  exe=$MULTIZOOM
-else
-  exe=$repo/build/multizoom
-  if [[ ! -x "$exe" ]]; then
-    cmake -S "$repo" -B "$repo/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-    cmake --build "$repo/build" -j"${MULTIZOOM_JOBS:-2}" --target multizoom >/dev/null
-  fi
-fi
-
-if [[ $# -ge 1 ]]; then
-  work=$(mkdir -p "$1" && cd "$1" && pwd)
-else
-  work=$(mktemp -d)
-  trap 'rm -rf "$work"' EXIT
-fi
+# shellcheck source=common.sh
+source "$repo/bench/common.sh"
+bench_setup "$@"
 
 "$exe" ic plummer "$example/ic.yaml" --set "output.file=$work/ics.hdf5" --set "plummer.n=$n" \
   2>/dev/null

@@ -13,17 +13,9 @@
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-exe=${MULTIZOOM:-$repo/build/multizoom}
-if [[ ! -x "$exe" ]]; then
-  cmake -S "$repo" -B "$repo/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$repo/build" -j"${MULTIZOOM_JOBS:-2}" --target multizoom >/dev/null
-fi
-if [[ $# -ge 1 ]]; then
-  work=$(mkdir -p "$1" && cd "$1" && pwd)
-else
-  work=$(mktemp -d)
-  trap 'rm -rf "$work"' EXIT
-fi
+# shellcheck source=common.sh
+source "$repo/bench/common.sh"
+bench_setup "$@"
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
 case=${CASE:-tilted}
 threads=${THREADS:-2}

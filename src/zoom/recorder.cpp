@@ -183,11 +183,8 @@ RecordStats Recorder::record(std::uint64_t step, double time, const Particles& p
     if (p.type[i] != gas || !(p.hsml[i] > 0)) continue;
     bool take;
     if (region_.contains(p.x[i], p.y[i], p.z[i])) {
-      const double q[3] = {p.x[i], p.y[i], p.z[i]};
-      double inner = region_.size;
-      for (int d = 0; d < 3; ++d)
-        inner = std::min({inner, q[d] - region_.lo[d], region_.lo[d] + region_.size - q[d]});
-      take = p.rho[i] > 0 && inner < std::cbrt(p.mass[i] / p.rho[i]);
+      take = p.rho[i] > 0 &&
+             face_distance(region_, p.x[i], p.y[i], p.z[i]) < own_side(p, i, header_.mean_density);
     } else {
       take =
           periodic_distance(region_, per_, p.x[i], p.y[i], p.z[i]) < prm_.ghost_margin * p.hsml[i];
