@@ -186,16 +186,25 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
         int it = 0;
         if (fast) {
           const double xa = t.x[j] - box.c[0], ya = t.y[j] - box.c[1], za = t.z[j] - box.c[2];
-          sel.resize(cand.n);
-          const std::size_t ns = select_within(cand.x.data(), cand.y.data(), cand.z.data(), nullptr,
-                                               cand.n, xa, ya, za, 0.0, R, sel.data());
-          lr2.resize(ns);
-          lm.resize(ns);
+          sel.resize(cand.n + kSelectPad);
+          // A superset of the candidates within R (single precision); the sums test r < H exactly.
+          const std::size_t ns = select_within(
+              cand.fx.data(), cand.fy.data(), cand.fz.data(), nullptr, cand.n,
+              static_cast<float>(xa), static_cast<float>(ya), static_cast<float>(za), 0.0f,
+              static_cast<float>(R), sel.data());
+          // Padded with never-interacting entries to whole vectors (pair_loops.hpp).
+          const std::size_t np = (ns + kPairPad - 1) / kPairPad * kPairPad;
+          lr2.resize(np);
+          lm.resize(np);
           for (std::size_t k = 0; k < ns; ++k) {
             const std::uint32_t c = sel[k];
             const double dx = cand.x[c] - xa, dy = cand.y[c] - ya, dz = cand.z[c] - za;
             lr2[k] = dx * dx + dy * dy + dz * dz;
-            lm[k] = t.m[cand.idx[c]];
+            lm[k] = cand.m[c];
+          }
+          for (std::size_t k = ns; k < np; ++k) {
+            lr2[k] = kSentinelR2;
+            lm[k] = 0.0;
           }
           auto listed = [&](double h) {
             if (h > R) {

@@ -149,6 +149,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
     std::vector<std::uint32_t> stack;
     Candidates cand;
     std::vector<double> bH, bvx, bvy, bvz, bm, bpr, bc, brho, bfb;  // candidates
+    std::vector<float> bHf;
     std::vector<std::uint32_t> sel;
 #pragma omp for schedule(dynamic, 1)
     for (std::ptrdiff_t g = 0; g < ng; ++g) {
@@ -162,10 +163,15 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
           t, cells, per, box, [HG](const WalkCell& k) { return 0.5 * (HG + k.hmax); }, stack, cand);
       const std::size_t nc = cand.n;
       if (fast) {
-        for (auto* v : {&bH, &bvx, &bvy, &bvz, &bm, &bpr, &bc, &brho, &bfb}) v->resize(nc);
+        // Entry nc is a sentinel far away with no mass: each target's selection is padded with it
+        // to a multiple of kPairPad, so that force_sums runs whole vectors only.
+        cand.reserve_more(1);
+        for (auto* v : {&bH, &bvx, &bvy, &bvz, &bm, &bpr, &bc, &brho, &bfb}) v->resize(nc + 1);
+        bHf.resize(nc + 1);
         for (std::size_t k = 0; k < nc; ++k) {
           const std::uint32_t b = cand.idx[k];
           bH[k] = H[b];
+          bHf[k] = static_cast<float>(H[b]);
           bvx[k] = vx[b];
           bvy[k] = vy[b];
           bvz[k] = vz[b];
@@ -175,9 +181,11 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
           brho[k] = rho[b];
           bfb[k] = fb[b];
         }
-      }
-      if (fast) {
-        sel.resize(nc);
+        cand.x[nc] = cand.y[nc] = cand.z[nc] = kSentinelDistance;
+        bH[nc] = bvx[nc] = bvy[nc] = bvz[nc] = bm[nc] = bpr[nc] = bc[nc] = bfb[nc] = 0.0;
+        bHf[nc] = 0.0f;
+        brho[nc] = 1.0;
+        sel.resize(nc + kSelectPad);
       }
       for (std::uint32_t a = t.begin[node]; a < t.end[node]; ++a) {
         if (ghost[a]) continue;
@@ -195,9 +203,12 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
                                rho[a],
                                fb[a]};
           // The candidates within reach of this target.
-          const std::size_t ns =
-              select_within(cand.x.data(), cand.y.data(), cand.z.data(), bH.data(), nc, ta.x, ta.y,
-                            ta.z, ta.H, 0.0, sel.data());
+          // A superset of them (single precision); force_sums tests r < (H_a + H_b) / 2 exactly.
+          const std::size_t ns = select_within(
+              cand.fx.data(), cand.fy.data(), cand.fz.data(), bHf.data(), nc,
+              static_cast<float>(ta.x), static_cast<float>(ta.y), static_cast<float>(ta.z),
+              static_cast<float>(ta.H), 0.0f, sel.data());
+          const std::size_t np = pad_selection(sel.data(), ns, static_cast<std::uint32_t>(nc));
           const ForceCandidates list{cand.x.data(),
                                      cand.y.data(),
                                      cand.z.data(),
@@ -210,7 +221,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
                                      bc.data(),
                                      brho.data(),
                                      bfb.data(),
-                                     ns};
+                                     np};
           fs = force_sums(prm, ta, list, sel.data());
         } else {
           fs = walk_one(a, stack);

@@ -74,20 +74,21 @@ inline std::vector<WalkCell> walk_cells(const Octree& t) {
   return c;
 }
 
-// Candidates of one group: tree-order indices and positions relative to the group centre. The
+// Candidates of one group: tree-order indices, positions relative to the group centre (double,
+// and single-precision copies for the selection of each target's neighbours) and masses. The
 // arrays only grow (no reallocation once warm); size() of them is not the count, n is.
 struct Candidates {
   std::vector<std::uint32_t> idx;
-  std::vector<double> x, y, z;
+  std::vector<double> x, y, z, m;
+  std::vector<float> fx, fy, fz;
   std::size_t n = 0;
   void clear() { n = 0; }
   void reserve_more(std::size_t extra) {
     if (n + extra <= idx.size()) return;
     const std::size_t cap = std::max(2 * idx.size(), n + extra);
     idx.resize(cap);
-    x.resize(cap);
-    y.resize(cap);
-    z.resize(cap);
+    for (auto* v : {&x, &y, &z, &m}) v->resize(cap);
+    for (auto* v : {&fx, &fy, &fz}) v->resize(cap);
   }
 };
 
@@ -143,6 +144,10 @@ bool gather(const Octree& t, const std::vector<WalkCell>& cells, const Periodici
       out.x[k] = qx;
       out.y[k] = qy;
       out.z[k] = qz;
+      out.m[k] = t.m[j];
+      out.fx[k] = static_cast<float>(qx);
+      out.fy[k] = static_cast<float>(qy);
+      out.fz[k] = static_cast<float>(qz);
       k += ex * ex + ey * ey + ez * ez < r2 ? 1 : 0;
     }
     out.n = k;

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 namespace multizoom::sph {
 
 namespace {
@@ -55,12 +59,16 @@ KernelSums density_sums_k(const double* r2, const double* m, std::size_t n, doub
 
 // Co: comoving variables (forces.hpp); without it the code is the non-comoving loop unchanged.
 template <KernelType K, bool Co>
-ForceSums force_sums_k(const ForceParams& prm, const ForceTarget& a, const ForceCandidates& b,
+ForceSums force_sums_k(const ForceParams& prm, const ForceTarget& ta, const ForceCandidates& b,
                        const std::uint32_t* sel) {
   const double sigma = kernel_sigma(K);
-  double ax = 0, ay = 0, az = 0, du = 0, vsig = a.c;
+  double ax = 0, ay = 0, az = 0, du = 0, vsig = ta.c;
   const bool asym = prm.energy == EnergyEquation::Asymmetric;
   const double hubble_a2 = prm.comoving.hubble_a2, fac_mu = prm.comoving.fac_mu;
+  // Loop invariants as locals: GCC 12 does not vectorise the loop when it reads them through the
+  // references (it cannot hoist the loads past the simd reduction arrays).
+  const double alpha = prm.alpha, beta = prm.beta;
+  const ForceTarget a = ta;
 #pragma omp simd reduction(+ : ax, ay, az, du) reduction(max : vsig)
   for (std::size_t k = 0; k < b.n; ++k) {
     const std::size_t j = sel[k];
@@ -83,7 +91,7 @@ ForceSums force_sums_k(const ForceParams& prm, const ForceTarget& a, const Force
     const double cab = 0.5 * (a.c + b.c[j]);
     const double rhoab = 0.5 * (a.rho + b.rho[j]);
     const double visc =
-        (-prm.alpha * cab * mu + prm.beta * mu * mu) / rhoab * 0.5 * (a.fb + b.fb[j]);
+        (-alpha * cab * mu + beta * mu * mu) / rhoab * 0.5 * (a.fb + b.fb[j]);
     const double f = in ? b.m[j] * (a.pr + b.pr[j] + visc) * dWdr * invr : 0.0;
     ax -= f * dx;
     ay -= f * dy;
@@ -139,25 +147,48 @@ ForceSums force_sums(const ForceParams& prm, const ForceTarget& a, const ForceCa
   return {};
 }
 
-std::size_t select_within(const double* x, const double* y, const double* z, const double* H,
-                          std::size_t n, double xa, double ya, double za, double Ha, double R,
+std::size_t select_within(const float* x, const float* y, const float* z, const float* H,
+                          std::size_t n, float xa, float ya, float za, float Ha, float R,
                           std::uint32_t* out) {
-  std::size_t k = 0;
-  if (H) {
-    for (std::size_t j = 0; j < n; ++j) {
-      const double dx = x[j] - xa, dy = y[j] - ya, dz = z[j] - za;
-      const double h = 0.5 * (Ha + H[j]);
-      out[k] = static_cast<std::uint32_t>(j);
-      k += dx * dx + dy * dy + dz * dz < h * h ? 1 : 0;
+  constexpr float grow = 1.0f + kSelectSlack;
+  std::size_t k = 0, j = 0;
+#if defined(__AVX512F__)
+  const __m512 vxa = _mm512_set1_ps(xa), vya = _mm512_set1_ps(ya), vza = _mm512_set1_ps(za);
+  const __m512 vR2 = _mm512_set1_ps(R * R * grow), vHa = _mm512_set1_ps(Ha);
+  const __m512 vq = _mm512_set1_ps(0.25f * grow);
+  __m512i idx = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i step = _mm512_set1_epi32(16);
+  for (; j < n; j += 16) {
+    const std::size_t left = n - j;
+    const __mmask16 live =
+        left >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << left) - 1u);
+    const __m512 dx = _mm512_sub_ps(_mm512_maskz_loadu_ps(live, x + j), vxa);
+    const __m512 dy = _mm512_sub_ps(_mm512_maskz_loadu_ps(live, y + j), vya);
+    const __m512 dz = _mm512_sub_ps(_mm512_maskz_loadu_ps(live, z + j), vza);
+    const __m512 d2 = _mm512_fmadd_ps(dz, dz, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dx, dx)));
+    __m512 lim = vR2;
+    if (H) {
+      const __m512 s = _mm512_add_ps(vHa, _mm512_maskz_loadu_ps(live, H + j));
+      lim = _mm512_mul_ps(_mm512_mul_ps(s, s), vq);
     }
-  } else {
-    const double R2 = R * R;
-    for (std::size_t j = 0; j < n; ++j) {
-      const double dx = x[j] - xa, dy = y[j] - ya, dz = z[j] - za;
-      out[k] = static_cast<std::uint32_t>(j);
-      k += dx * dx + dy * dy + dz * dz < R2 ? 1 : 0;
-    }
+    const __mmask16 m = _mm512_mask_cmp_ps_mask(live, d2, lim, _CMP_LT_OQ);
+    _mm512_storeu_si512(out + k, _mm512_maskz_compress_epi32(m, idx));
+    k += static_cast<std::size_t>(__builtin_popcount(m));
+    idx = _mm512_add_epi32(idx, step);
   }
+#else
+  const float R2 = R * R * grow;
+  for (; j < n; ++j) {
+    const float dx = x[j] - xa, dy = y[j] - ya, dz = z[j] - za;
+    float lim = R2;
+    if (H) {
+      const float s = Ha + H[j];
+      lim = 0.25f * grow * s * s;
+    }
+    out[k] = static_cast<std::uint32_t>(j);
+    k += dx * dx + dy * dy + dz * dz < lim ? 1 : 0;
+  }
+#endif
   return k;
 }
 

@@ -38,10 +38,34 @@ struct ForceSums {
 ForceSums force_sums(const ForceParams& prm, const ForceTarget& a, const ForceCandidates& b,
                      const std::uint32_t* sel);
 
-// Branch-free selection: writes to `out` the indices k of the n points (x, y, z) with
-// (x_k - xa)^2 + ... < R^2 and returns their count; with H given, R = (Ha + H_k) / 2 per point.
-std::size_t select_within(const double* x, const double* y, const double* z, const double* H,
-                          std::size_t n, double xa, double ya, double za, double Ha, double R,
+// Slack of the single-precision selection: R^2 is enlarged by this relative amount, far above
+// the rounding of group-relative coordinates (~1e-6 relative at the edge of the search), so that
+// the selection is a superset of the exact one. The callers' double-precision loops apply the exact
+// test again: results do not depend on the slack.
+inline constexpr float kSelectSlack = 1e-4f;
+// Pair lists are padded to a multiple of this with a sentinel entry (a massless point at
+// kSentinelDistance, or r^2 = kSentinelR2) that never interacts: the vectorised loops then run whole
+// vectors (8 doubles with AVX-512) and no scalar remainder.
+inline constexpr std::size_t kPairPad = 8;
+inline constexpr double kSentinelDistance = 1e30;
+inline constexpr double kSentinelR2 = 1e300;
+
+// Pads sel[0..n) with `sentinel` up to a multiple of kPairPad; returns the new length (sel must
+// hold n + kPairPad - 1 entries).
+inline std::size_t pad_selection(std::uint32_t* sel, std::size_t n, std::uint32_t sentinel) {
+  while (n % kPairPad != 0) sel[n++] = sentinel;
+  return n;
+}
+
+// Entries past the count that select_within may write (whole-vector stores).
+inline constexpr std::size_t kSelectPad = 16;
+
+// Selection in single precision: writes to `out` the indices k of the n points (x, y, z) with
+// (x_k - xa)^2 + ... < R^2 (1 + kSelectSlack) and returns their count; with H given,
+// R = (Ha + H_k) / 2 per point. `out` must hold n + kSelectPad entries. Uses AVX-512 compression
+// where the build targets it, a branch-free scalar loop otherwise (same result).
+std::size_t select_within(const float* x, const float* y, const float* z, const float* H,
+                          std::size_t n, float xa, float ya, float za, float Ha, float R,
                           std::uint32_t* out);
 
 }  // namespace multizoom::sph
