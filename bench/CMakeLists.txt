@@ -32,3 +32,4 @@ foreach(b bench_sph sph_memory)
 endforeach()
 target_link_libraries(bench_sph PRIVATE benchmark::benchmark)
 target_include_directories(bench_sph PRIVATE ${CMAKE_SOURCE_DIR}/src/sph)  # neighbour_groups.hpp
+target_include_directories(sph_memory PRIVATE ${CMAKE_SOURCE_DIR}/src/sph)  # gas_tree.hpp

@@ -3,6 +3,8 @@
 // and "particles/s" (targets per second). Wall-clock time is measured (UseRealTime), since the work
 // is spread over threads.
 #include <benchmark/benchmark.h>
+
+#include "multizoom/core/memory.hpp"
 #include <omp.h>
 
 #include <cstdint>
@@ -49,4 +51,12 @@ BENCHMARK(BM_DirectSelfGravity)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// As the multizoom executable: freed blocks stay in the heap (core/memory.hpp).
+int main(int argc, char** argv) {
+  multizoom::keep_freed_memory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

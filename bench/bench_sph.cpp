@@ -19,14 +19,17 @@
 //    positions (its tree build, one walk with the kernel sums per particle, the tolerance test);
 //  - BM_SphForces/N/ngb/threads: compute_forces (its tree build, the walk to r < (H_i + H_j) / 2,
 //    pressure, viscosity, du/dt);
-//  - BM_SphStep/N/ngb/threads: a full step with every particle active (drift, compute_density from
-//    the previous H, compute_forces, kick of v and u; dt = 0.1 H_min / c), the particles evolving
-//    from one iteration to the next.
+//  - BM_SphStep/N/ngb/threads: a full step with every particle active, as the run's hydro step
+//    does it (drift, one gas tree, the density loop from the previous H, the force loop on the same
+//    tree, kick of v and u; dt = 0.1 H_min / c), the particles evolving from one iteration to the
+//    next; counters tree_s, density_s, forces_s, drift_s, kick_s per step.
 // Counters: items_per_second (particle updates per wall second), per_core (the same per thread),
 // ngb_in_H (mean neighbours inside H, self included), and for the neighbour search cand/part (the
 // particles of every leaf the walk opens), leaves/part and nodes/part (cells tested); for the step,
 // drift_s, density_s, forces_s, kick_s (seconds per step) and iters_max (most H iterations).
 #include <benchmark/benchmark.h>
+
+#include "multizoom/core/memory.hpp"
 #include <omp.h>
 
 #include <cstdlib>
@@ -221,6 +224,7 @@ void add(const std::string& name, F f, A... a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  multizoom::keep_freed_memory();  // as the multizoom executable (core/memory.hpp)
   for (std::size_t n : sizes()) {
     const std::string sn = "/N:" + std::to_string(n);
     for (int th : {1, 2})

@@ -14,6 +14,8 @@
 // per particle from TreeStats), build_s and walk_s (seconds per computation, TreeStats; the walk
 // includes the kernels and, when periodic, the Ewald correction), nodes/part.
 #include <benchmark/benchmark.h>
+
+#include "multizoom/core/memory.hpp"
 #include <omp.h>
 
 #if defined(__AVX2__) && defined(__FMA__)
@@ -254,4 +256,12 @@ BENCHMARK(BM_EwaldLookup);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// As the multizoom executable: freed blocks stay in the heap (core/memory.hpp).
+int main(int argc, char** argv) {
+  multizoom::keep_freed_memory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

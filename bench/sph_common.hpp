@@ -21,6 +21,7 @@
 #include "multizoom/ics/random.hpp"
 #include "multizoom/octree/neighbours.hpp"
 #include "multizoom/sph/hydro.hpp"
+#include "gas_tree.hpp"  // src/sph: the tree the run shares between the two loops
 
 namespace bench {
 
@@ -102,10 +103,16 @@ inline multizoom::sph::DensityStats full_step(multizoom::Particles& p,
     drift(p.y[i], p.vy[i]);
     drift(p.z[i], p.vz[i]);
   }
+  // As the run's hydro_step: one gas tree for both loops.
+  phase.emplace(timers, "tree");
+  const multizoom::Particles none;
+  const multizoom::sph::GasTree gt(p, none, per);
   phase.emplace(timers, "density");
-  const multizoom::sph::DensityStats st = multizoom::sph::compute_density(p, per, prm.density);
+  const multizoom::sph::DensityStats st =
+      multizoom::sph::density_on_tree(gt, p, none, per, prm.density, nullptr);
   phase.emplace(timers, "forces");
-  multizoom::sph::compute_forces(p, per, prm.forces, p.hax, p.hay, p.haz, p.dudt);
+  multizoom::sph::forces_on_tree(gt, p, none, per, prm.forces, nullptr, p.hax, p.hay, p.haz,
+                                 p.dudt);
   phase.emplace(timers, "kick");
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {

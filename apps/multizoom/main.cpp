@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "multizoom/config/schema.hpp"
 #include "multizoom/core/error.hpp"
+#include "multizoom/core/memory.hpp"
 #include "multizoom/core/version.hpp"
 
 namespace multizoom::app {
@@ -17,6 +18,7 @@ void set_threads(long long n) {
 
 int main(int argc, char** argv) {
   using namespace multizoom;
+  keep_freed_memory();
   CLI::App app{"multizoom: Tree-SPH galaxy formation with the multi-zoom method"};
   app.require_subcommand(1);
   app.set_version_flag("--version", code_version());

@@ -1,6 +1,8 @@
 #include "multizoom/core/parallel.hpp"
 #include "multizoom/octree/octree.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -67,22 +69,54 @@ void build_subtree(NodeBuf& nb, std::size_t root, const std::vector<std::uint64_
   }
 }
 
+// Stable LSD radix sort of the 63-bit keys with their indices: 8 passes of 8 bits. Keys already
+// in order (a run keeps its particles Morton-ordered) cost one check. Each pass counts the digits
+// of contiguous chunks in parallel and scatters every chunk from its own offsets; a stable sort has
+// one result, so the order does not depend on the thread count.
 void radix_sort(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& idx) {
-  // LSD radix sort on 63-bit keys, 8 passes of 8 bits (stable, deterministic).
   const std::size_t n = keys.size();
+  if (std::is_sorted(keys.begin(), keys.end())) return;
   std::vector<std::uint64_t> k2(n);
   std::vector<std::uint32_t> i2(n);
+  const bool par = static_cast<std::ptrdiff_t>(n) > 4 * kParallelThreshold;
+  const int nt = par ? std::max(1, omp_get_max_threads()) : 1;
+  std::vector<std::array<std::size_t, 256>> offset(static_cast<std::size_t>(nt));
   for (int pass = 0; pass < 8; ++pass) {
     const int sh = 8 * pass;
-    std::array<std::size_t, 257> count{};
-    for (std::size_t i = 0; i < n; ++i) ++count[((keys[i] >> sh) & 0xff) + 1];
-    if (count[1] == n) continue;  // all keys share this digit (common for high bits)
-    for (int b = 0; b < 256; ++b) count[b + 1] += count[b];
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t pos = count[(keys[i] >> sh) & 0xff]++;
-      k2[pos] = keys[i];
-      i2[pos] = idx[i];
+    bool skip = false;
+#pragma omp parallel num_threads(nt) if (par)
+    {
+      const int tid = omp_get_thread_num();
+      const int nth = omp_get_num_threads();
+      const std::size_t b = n * static_cast<std::size_t>(tid) / static_cast<std::size_t>(nth);
+      const std::size_t e = n * static_cast<std::size_t>(tid + 1) / static_cast<std::size_t>(nth);
+      auto& cnt = offset[static_cast<std::size_t>(tid)];
+      cnt.fill(0);
+      for (std::size_t i = b; i < e; ++i) ++cnt[(keys[i] >> sh) & 0xff];
+#pragma omp barrier
+#pragma omp single
+      {
+        // Exclusive prefix over (digit, chunk); a digit shared by every key skips the pass.
+        std::size_t run = 0;
+        for (int d = 0; d < 256; ++d) {
+          std::size_t total = 0;
+          for (int c = 0; c < nth; ++c) {
+            const std::size_t v = offset[static_cast<std::size_t>(c)][d];
+            offset[static_cast<std::size_t>(c)][d] = run;
+            run += v;
+            total += v;
+          }
+          if (total == n) skip = true;
+        }
+      }
+      if (!skip)
+        for (std::size_t i = b; i < e; ++i) {
+          const std::size_t pos = cnt[(keys[i] >> sh) & 0xff]++;
+          k2[pos] = keys[i];
+          i2[pos] = idx[i];
+        }
     }
+    if (skip) continue;
     keys.swap(k2);
     idx.swap(i2);
   }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "gas_tree.hpp"
+#include "multizoom/core/parallel.hpp"
 #include "multizoom/sph/density.hpp"
 #include "neighbour_groups.hpp"
 #include "pair_loops.hpp"
@@ -52,7 +53,10 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
   // so a reverse sweep fills it bottom-up).
   std::vector<double> H(n), rho(n), P(n), c(n), vx(n), vy(n), vz(n), pr(n), fb(n, 1.0);
   std::vector<std::uint8_t> ghost(n);
-  for (std::size_t j = 0; j < n; ++j) {
+  const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) if (sn > kParallelThreshold)
+  for (std::ptrdiff_t js = 0; js < sn; ++js) {
+    const std::size_t j = static_cast<std::size_t>(js);
     const auto [src, i] = gt.member(p, ghosts, t.index[j]);
     ghost[j] = gt.is_ghost(t.index[j]);
     H[j] = src->hsml[i];
@@ -68,14 +72,20 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
       fb[j] = dv / (dv + grad->curl[i] + 1e-4 * c[j] / (0.5 * H[j]) + 1e-300);
     }
   }
+  // Leaves in parallel, then the internal nodes bottom-up (a reverse sweep: children follow
+  // their parents in the node order).
   std::vector<double> hmax(t.n_nodes(), 0.0);
-  for (std::size_t i = t.n_nodes(); i-- > 0;) {
-    if (t.leaf(i)) {
+  const std::ptrdiff_t nn = static_cast<std::ptrdiff_t>(t.n_nodes());
+#pragma omp parallel for schedule(static) if (nn > kParallelThreshold)
+  for (std::ptrdiff_t is = 0; is < nn; ++is) {
+    const std::size_t i = static_cast<std::size_t>(is);
+    if (t.leaf(i))
       for (std::uint32_t j = t.begin[i]; j < t.end[i]; ++j) hmax[i] = std::max(hmax[i], H[j]);
-    } else {
-      const std::size_t f = static_cast<std::size_t>(t.first_child[i]);
-      for (std::size_t k = f; k < f + t.n_child[i]; ++k) hmax[i] = std::max(hmax[i], hmax[k]);
-    }
+  }
+  for (std::size_t i = t.n_nodes(); i-- > 0;) {
+    if (t.leaf(i)) continue;
+    const std::size_t f = static_cast<std::size_t>(t.first_child[i]);
+    for (std::size_t k = f; k < f + t.n_child[i]; ++k) hmax[i] = std::max(hmax[i], hmax[k]);
   }
   // The per-target tree walk: the reference path, used for groups whose candidate list cannot
   // use one periodic image per leaf (tiny periodic boxes).

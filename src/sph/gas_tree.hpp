@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "multizoom/core/parallel.hpp"
 #include "multizoom/core/particles.hpp"
 #include "multizoom/octree/neighbours.hpp"
 
@@ -23,7 +24,10 @@ struct GasTree {
     n_ghost = ghosts.size();
     const std::size_t n = gas.size() + n_ghost;
     std::vector<double> x(n), y(n), z(n), m(n);
-    for (std::size_t k = 0; k < n; ++k) {
+    const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) if (sn > kParallelThreshold)
+    for (std::ptrdiff_t ks = 0; ks < sn; ++ks) {
+      const std::size_t k = static_cast<std::size_t>(ks);
       const auto [src, i] = member(p, ghosts, k);
       x[k] = src->x[i];
       y[k] = src->y[i];
@@ -37,7 +41,7 @@ struct GasTree {
     } else {
       bounding_cube(x.data(), y.data(), z.data(), n, lo, size);
     }
-    build_octree(tree, x.data(), y.data(), z.data(), m.data(), n, lo, size, 16);
+    build_octree(tree, x.data(), y.data(), z.data(), m.data(), n, lo, size, 32);
   }
 
   std::size_t n_gas() const { return gas.size(); }

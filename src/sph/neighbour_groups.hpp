@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "multizoom/core/parallel.hpp"
 #include "multizoom/octree/neighbours.hpp"
 
 namespace multizoom::sph {
@@ -68,7 +69,9 @@ struct WalkCell {
 
 inline std::vector<WalkCell> walk_cells(const Octree& t) {
   std::vector<WalkCell> c(t.n_nodes());
-  for (std::size_t i = 0; i < c.size(); ++i)
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(c.size());
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
     c[i] = {t.gx[i],    t.gy[i],  t.gz[i],          t.half[i],   0.0,
             t.begin[i], t.end[i], t.first_child[i], t.n_child[i]};
   return c;
