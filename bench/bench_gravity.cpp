@@ -4,7 +4,7 @@
 // is spread over threads.
 #include <benchmark/benchmark.h>
 
-#include "multizoom/core/memory.hpp"
+#include "bench_main.hpp"
 #include <omp.h>
 
 #include <cstdint>
@@ -51,12 +51,4 @@ BENCHMARK(BM_DirectSelfGravity)
 
 }  // namespace
 
-// As the multizoom executable: freed blocks stay in the heap (core/memory.hpp).
-int main(int argc, char** argv) {
-  multizoom::keep_freed_memory();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return bench::run_benchmarks(argc, argv); }

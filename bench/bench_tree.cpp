@@ -15,7 +15,7 @@
 // includes the kernels and, when periodic, the Ewald correction), nodes/part.
 #include <benchmark/benchmark.h>
 
-#include "multizoom/core/memory.hpp"
+#include "bench_main.hpp"
 #include <omp.h>
 
 #if defined(__AVX2__) && defined(__FMA__)
@@ -256,12 +256,4 @@ BENCHMARK(BM_EwaldLookup);
 
 }  // namespace
 
-// As the multizoom executable: freed blocks stay in the heap (core/memory.hpp).
-int main(int argc, char** argv) {
-  multizoom::keep_freed_memory();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return bench::run_benchmarks(argc, argv); }
