@@ -15,6 +15,8 @@
 // includes the kernels and, when periodic, the Ewald correction), nodes/part.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
+
 #include "bench_main.hpp"
 #include <omp.h>
 
@@ -62,9 +64,14 @@ void report(benchmark::State& state, const gravity::TreeSolver& solver, double n
   state.counters["threads"] = threads;
 }
 
-void run_tree(benchmark::State& state, Particles& p, const gravity::Params& gp, int threads,
+void run_tree(benchmark::State& state, Particles& p, gravity::Params gp, int threads,
               bool previous_valid) {
   omp_set_num_threads(threads);
+  // TREE_LEAF / TREE_GROUP override leaf_size / group_size (to explore them; defaults otherwise).
+  if (const char* v = std::getenv("TREE_LEAF"); v && *v) gp.leaf_size = std::atoi(v);
+  if (const char* v = std::getenv("TREE_GROUP"); v && *v) gp.group_size = std::atoi(v);
+  state.counters["leaf"] = gp.leaf_size;
+  state.counters["group"] = gp.group_size;
   const gravity::TreeSolver solver(gp);  // periodic: Ewald table loaded here, outside the timing
   if (previous_valid) gravity::compute_self_gravity(solver, p, false);  // accelerations to start
   double build = 0, walk = 0;

@@ -28,8 +28,8 @@ config::Section schema() {
                        1.0, true));
   s.keys.push_back(key("quadrupole", Kind::Bool, "true",
                        "quadrupole moments in the tree expansion (else monopole only)"));
-  s.keys.push_back(key("leaf_size", Kind::Int, "8", "most particles in a tree leaf", 1, 256));
-  s.keys.push_back(key("group_size", Kind::Int, "64", "most targets sharing one tree walk", 1, 4096));
+  s.keys.push_back(key("leaf_size", Kind::Int, "24", "most particles in a tree leaf", 1, 256));
+  s.keys.push_back(key("group_size", Kind::Int, "128", "most targets sharing one tree walk", 1, 4096));
   s.keys.push_back(key("ewald_table", Kind::Int, "32",
                        "Ewald correction table intervals per axis on [0, L/2]", 8, 256));
   s.keys.push_back(key("ewald_cut", Kind::Double, "0.125",

@@ -23,7 +23,7 @@ namespace {
 
 // In a periodic box a group must be narrower than this (in box units) so that the Ewald
 // correction is accurate as a Taylor expansion about its centre; wider groups (sparse regions) are
-// split into single targets.
+// split: nodes into their children, leaves by halving their Morton range (push_narrow).
 constexpr double kTaylorRadius = 1.0 / 32.0;
 
 struct StackEntry {
@@ -47,10 +47,11 @@ struct Group {
   double hx, hy, hz;  // bounding-box half extents
 };
 
-Group group_geometry(const Octree& tt, std::uint32_t node) {
+// Geometry of the targets [begin, end) of the target tree.
+Group range_geometry(const Octree& tt, std::uint32_t begin, std::uint32_t end) {
   Group g;
-  g.begin = tt.begin[node];
-  g.end = tt.end[node];
+  g.begin = begin;
+  g.end = end;
   double mn[3] = {INFINITY, INFINITY, INFINITY}, mx[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (std::uint32_t k = g.begin; k < g.end; ++k) {
     mn[0] = std::min(mn[0], tt.x[k]);
@@ -69,6 +70,33 @@ Group group_geometry(const Octree& tt, std::uint32_t node) {
   g.hy = hy;
   g.hz = hz;
   return g;
+}
+
+Group group_geometry(const Octree& tt, std::uint32_t node) {
+  return range_geometry(tt, tt.begin[node], tt.end[node]);
+}
+
+// Splits the targets [begin, end) of one leaf (Morton-ordered keys) into groups no wider than
+// `limit`: halves at the highest key bit where the first and last keys differ, recursively, so
+// that a wide sparse leaf becomes a few narrow groups rather than single targets.
+void push_narrow(const Octree& tt, std::uint32_t begin, std::uint32_t end, double limit,
+                 std::vector<Group>& out) {
+  const Group g = range_geometry(tt, begin, end);
+  if (g.radius <= limit || end - begin == 1) {
+    out.push_back(g);
+    return;
+  }
+  const std::uint64_t diff = tt.key[begin] ^ tt.key[end - 1];
+  if (diff == 0) {  // one key cell (coincident points): single targets
+    for (std::uint32_t k = begin; k < end; ++k) out.push_back(range_geometry(tt, k, k + 1));
+    return;
+  }
+  const int bit = 63 - __builtin_clzll(diff);
+  const std::uint64_t split = (tt.key[end - 1] >> bit) << bit;  // first key with the bit set
+  const auto it = std::lower_bound(tt.key.begin() + begin, tt.key.begin() + end, split);
+  const auto mid = static_cast<std::uint32_t>(it - tt.key.begin());
+  push_narrow(tt, begin, mid, limit, out);
+  push_narrow(tt, mid, end, limit, out);
 }
 
 // Per-thread target coordinates and results of one group (reused; no allocation once warm).
@@ -299,7 +327,7 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
     tgt = &tgt_own;
   }
   // Groups: subtrees of at most group_size targets; in a periodic box also narrower than
-  // kTaylorRadius L (descending further where needed; wide leaves become single targets).
+  // kTaylorRadius L (descending further where needed; wide leaves are halved, push_narrow).
   std::vector<Group> groups;
   {
     const double limit = periodic ? kTaylorRadius * p_.box : std::numeric_limits<double>::infinity();
@@ -320,8 +348,7 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
         const std::uint32_t f = static_cast<std::uint32_t>(tgt->first_child[node]);
         for (std::uint32_t c = f + tgt->n_child[node]; c-- > f;) stack.push_back(c);
       } else {
-        for (std::uint32_t k = g.begin; k < g.end; ++k)
-          groups.push_back({tgt->x[k], tgt->y[k], tgt->z[k], 0.0, k, k + 1, 0.0, 0.0, 0.0});
+        push_narrow(*tgt, g.begin, g.end, limit, groups);
       }
     }
   }

@@ -31,8 +31,8 @@ struct Params {
   Opening opening = Opening::Geometric;  ///< opening criterion
   double tolerance = 0.005;    ///< relative criterion tolerance alpha
   bool quadrupole = true;      ///< quadrupole moments in the tree expansion (else monopole only)
-  int leaf_size = 8;           ///< most particles in a tree leaf
-  int group_size = 64;         ///< most targets sharing one tree walk
+  int leaf_size = 24;          ///< most particles in a tree leaf
+  int group_size = 128;        ///< most targets sharing one tree walk
   double box = 0.0;            ///< periodic cube side (0: isolated); set from the `box` section
   int ewald_table = 32;        ///< Ewald correction table intervals per axis on [0, L/2]
   double ewald_cut = 0.125;    ///< correction summed over nodes of side <= ewald_cut * L
