@@ -3,12 +3,11 @@
 // and "particles/s" (targets per second). Wall-clock time is measured (UseRealTime), since the work
 // is spread over threads.
 #include <benchmark/benchmark.h>
-
-#include "bench_main.hpp"
 #include <omp.h>
 
 #include <cstdint>
 
+#include "bench_main.hpp"
 #include "multizoom/gravity/direct.hpp"
 #include "multizoom/ics/plummer.hpp"
 
@@ -51,4 +50,6 @@ BENCHMARK(BM_DirectSelfGravity)
 
 }  // namespace
 
-int main(int argc, char** argv) { return bench::run_benchmarks(argc, argv); }
+int main(int argc, char** argv) {
+  return bench::run_benchmarks(argc, argv);
+}

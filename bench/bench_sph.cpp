@@ -28,8 +28,6 @@
 // particles of every leaf the walk opens), leaves/part and nodes/part (cells tested); for the step,
 // drift_s, density_s, forces_s, kick_s (seconds per step) and iters_max (most H iterations).
 #include <benchmark/benchmark.h>
-
-#include "multizoom/core/memory.hpp"
 #include <omp.h>
 
 #include <cstdlib>
@@ -38,6 +36,7 @@
 #include <sstream>
 #include <string>
 
+#include "multizoom/core/memory.hpp"
 #include "multizoom/core/timers.hpp"
 #include "neighbour_groups.hpp"
 #include "sph_common.hpp"

@@ -14,11 +14,11 @@
 // per particle from TreeStats), build_s and walk_s (seconds per computation, TreeStats; the walk
 // includes the kernels and, when periodic, the Ewald correction), nodes/part.
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
 #include <cstdlib>
 
 #include "bench_main.hpp"
-#include <omp.h>
 
 #if defined(__AVX2__) && defined(__FMA__)
 #include <immintrin.h>
@@ -26,10 +26,10 @@
 
 #include <cmath>
 #include <cstdint>
-#include <type_traits>
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <type_traits>
 
 #include "kernels.hpp"
 #include "multizoom/gravity/tree.hpp"
@@ -46,8 +46,9 @@ const Particles& cached(int kind, std::size_t n) {
   static std::map<std::pair<int, std::size_t>, Particles> cache;
   auto it = cache.find({kind, n});
   if (it == cache.end())
-    it = cache.emplace(std::pair{kind, n}, kind == 0 ? bench::hernquist(n) : bench::clustered_box(n))
-             .first;
+    it =
+        cache.emplace(std::pair{kind, n}, kind == 0 ? bench::hernquist(n) : bench::clustered_box(n))
+            .first;
   return it->second;
 }
 
@@ -193,7 +194,8 @@ struct KernelSetup {
   }
   void run(bool quadrupole) {
     gravity::kernel::group_kernel(lists, tx.data(), ty.data(), tz.data(), self.data(), tx.size(),
-                                  PlummerEps2{1e-4f}, quadrupole, ax.data(), ay.data(), az.data(), pot.data());
+                                  PlummerEps2{1e-4f}, quadrupole, ax.data(), ay.data(), az.data(),
+                                  pot.data());
     benchmark::DoNotOptimize(ax.data());
     benchmark::ClobberMemory();
   }
@@ -203,14 +205,20 @@ void kernel_bench(benchmark::State& state, bool cells, bool quadrupole) {
   const std::size_t nt = 64, nl = static_cast<std::size_t>(state.range(0));
   KernelSetup k(nt, nl, cells);
   for (auto _ : state) k.run(quadrupole);
-  state.counters["interactions/s"] = benchmark::Counter(
-      static_cast<double>(nt * nl) * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate);
+  state.counters["interactions/s"] =
+      benchmark::Counter(static_cast<double>(nt * nl) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
 }
 
-void BM_KernelQuadrupole(benchmark::State& state) { kernel_bench(state, true, true); }
-void BM_KernelMonopole(benchmark::State& state) { kernel_bench(state, true, false); }
-void BM_KernelParticles(benchmark::State& state) { kernel_bench(state, false, false); }
+void BM_KernelQuadrupole(benchmark::State& state) {
+  kernel_bench(state, true, true);
+}
+void BM_KernelMonopole(benchmark::State& state) {
+  kernel_bench(state, true, false);
+}
+void BM_KernelParticles(benchmark::State& state) {
+  kernel_bench(state, false, false);
+}
 BENCHMARK(BM_KernelQuadrupole)->ArgName("list")->Arg(256)->Arg(1024)->Arg(4096);
 BENCHMARK(BM_KernelMonopole)->ArgName("list")->Arg(256)->Arg(1024)->Arg(4096);
 BENCHMARK(BM_KernelParticles)->ArgName("list")->Arg(256)->Arg(1024)->Arg(4096);
@@ -255,12 +263,14 @@ void BM_EwaldLookup(benchmark::State& state) {
     for (const auto& v : r) sum += table.correction(v).f[0];
     benchmark::DoNotOptimize(sum);
   }
-  state.counters["lookups/s"] = benchmark::Counter(
-      static_cast<double>(r.size()) * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate);
+  state.counters["lookups/s"] =
+      benchmark::Counter(static_cast<double>(r.size()) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EwaldLookup);
 
 }  // namespace
 
-int main(int argc, char** argv) { return bench::run_benchmarks(argc, argv); }
+int main(int argc, char** argv) {
+  return bench::run_benchmarks(argc, argv);
+}

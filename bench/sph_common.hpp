@@ -15,13 +15,13 @@
 #include <optional>
 #include <vector>
 
+#include "gas_tree.hpp"  // src/sph: the tree the run shares between the two loops
 #include "multizoom/core/morton.hpp"
 #include "multizoom/core/particles.hpp"
 #include "multizoom/core/timers.hpp"
 #include "multizoom/ics/random.hpp"
 #include "multizoom/octree/neighbours.hpp"
 #include "multizoom/sph/hydro.hpp"
-#include "gas_tree.hpp"  // src/sph: the tree the run shares between the two loops
 
 namespace bench {
 

@@ -28,8 +28,8 @@ constexpr double kTaylorRadius = 1.0 / 32.0;
 
 struct StackEntry {
   std::uint32_t node;
-  bool fixed;             // image shift decided (always true when isolated)
-  double sx, sy, sz;      // image shift subtracted from source positions
+  bool fixed;         // image shift decided (always true when isolated)
+  double sx, sy, sz;  // image shift subtracted from source positions
 };
 
 // A mass at a fixed point for the Ewald correction: the cut-level nodes and the particles of leaves
@@ -111,11 +111,11 @@ struct TargetBuffer {
 
 // What the walk reads of a node, packed in one cache line (the Octree's arrays are separate).
 struct alignas(64) WalkNode {
-  double cx, cy, cz;       // centre of mass
-  double safe2;            // (sqrt(3) side / 2 + delta)^2: closer groups must open the node
-  double open2;            // (side / theta)^2 (geometric criterion)
-  float side;              // cell side
-  float mass;              // total mass (single precision, for the lists)
+  double cx, cy, cz;  // centre of mass
+  double safe2;       // (sqrt(3) side / 2 + delta)^2: closer groups must open the node
+  double open2;       // (side / theta)^2 (geometric criterion)
+  float side;         // cell side
+  float mass;         // total mass (single precision, for the lists)
   std::int32_t first_child;
   std::uint32_t begin, end;
   std::uint8_t n_child;
@@ -132,9 +132,17 @@ std::vector<WalkNode> walk_nodes(const Octree& t, double theta) {
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
     const double side = 2.0 * t.half[i];
     const double safe = sqrt3 * t.half[i] + t.delta[i];
-    w[i] = {t.cx[i], t.cy[i], t.cz[i], safe * safe,
-            side * side / (theta * theta), static_cast<float>(side), static_cast<float>(t.mass[i]),
-            t.first_child[i], t.begin[i], t.end[i], t.n_child[i]};
+    w[i] = {t.cx[i],
+            t.cy[i],
+            t.cz[i],
+            safe * safe,
+            side * side / (theta * theta),
+            static_cast<float>(side),
+            static_cast<float>(t.mass[i]),
+            t.first_child[i],
+            t.begin[i],
+            t.end[i],
+            t.n_child[i]};
   }
   return w;
 }
@@ -156,7 +164,9 @@ struct WalkSetup {
   double G;
 };
 
-double nearest_shift(double d, double L) { return L * std::nearbyint(d / L); }
+double nearest_shift(double d, double L) {
+  return L * std::nearbyint(d / L);
+}
 
 // Walks the source tree for one group and fills the interaction lists. Distances are compared
 // squared (no square root per node); the periodic variant carries an image shift per stack entry.
@@ -218,7 +228,8 @@ void walk_group(const WalkSetup& w, const Group& g, double amin, kernel::Lists& 
       }
     } else {
       const std::uint32_t f = static_cast<std::uint32_t>(nd.first_child);
-      for (std::uint32_t c = f + nd.n_child; c-- > f;) stack.push_back({c, e.fixed, e.sx, e.sy, e.sz});
+      for (std::uint32_t c = f + nd.n_child; c-- > f;)
+        stack.push_back({c, e.fixed, e.sx, e.sy, e.sz});
     }
   }
 }
@@ -234,8 +245,12 @@ std::vector<CutEntry> cut_entries(const Octree& t, double cut_size) {
       // M2 = (Q + tr(M2) I) / 3 from the traceless quadrupole and the trace.
       const auto& q = t.quad[i];
       const double tr = t.trace2[i];
-      out.push_back({t.cx[i], t.cy[i], t.cz[i], t.mass[i],
-                     {(q[0] + tr) / 3, q[1] / 3, q[2] / 3, (q[3] + tr) / 3, q[4] / 3, (q[5] + tr) / 3}});
+      out.push_back(
+          {t.cx[i],
+           t.cy[i],
+           t.cz[i],
+           t.mass[i],
+           {(q[0] + tr) / 3, q[1] / 3, q[2] / 3, (q[3] + tr) / 3, q[4] / 3, (q[5] + tr) / 3}});
     } else if (t.leaf(i)) {
       for (std::uint32_t j = t.begin[i]; j < t.end[i]; ++j)
         out.push_back({t.x[j], t.y[j], t.z[j], t.m[j], {}});
@@ -330,7 +345,8 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
   // kTaylorRadius L (descending further where needed; wide leaves are halved, push_narrow).
   std::vector<Group> groups;
   {
-    const double limit = periodic ? kTaylorRadius * p_.box : std::numeric_limits<double>::infinity();
+    const double limit =
+        periodic ? kTaylorRadius * p_.box : std::numeric_limits<double>::infinity();
     std::vector<std::uint32_t> stack{0};
     while (!stack.empty()) {
       const std::uint32_t node = stack.back();
@@ -365,9 +381,17 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
   }
 
   const std::vector<WalkNode> wnodes = walk_nodes(src, p_.opening_angle);
-  WalkSetup w{wnodes.data(), &src, tgt, t.same_as_sources, periodic, p_.box,
+  WalkSetup w{wnodes.data(),
+              &src,
+              tgt,
+              t.same_as_sources,
+              periodic,
+              p_.box,
               periodic ? p_.ewald_cut * p_.box : std::numeric_limits<double>::infinity(),
-              p_.quadrupole, p_.opening, 1.0 / p_.opening_angle, p_.tolerance / p_.G,
+              p_.quadrupole,
+              p_.opening,
+              1.0 / p_.opening_angle,
+              p_.tolerance / p_.G,
               kernel::Softening{p_.spline, static_cast<float>(p_.softening * p_.softening),
                                 static_cast<float>(kSplineFactor * p_.softening)},
               p_.G};
@@ -391,7 +415,8 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
         if (wp.opening == Opening::Relative) {
           for (std::uint32_t k = g.begin; k < g.end; ++k) {
             const std::uint32_t o = tgt->index[k];
-            amin = std::min(amin, std::sqrt(t.ax[o] * t.ax[o] + t.ay[o] * t.ay[o] + t.az[o] * t.az[o]));
+            amin = std::min(amin,
+                            std::sqrt(t.ax[o] * t.ax[o] + t.ay[o] * t.ay[o] + t.az[o] * t.az[o]));
           }
         }
         if (periodic)
@@ -407,9 +432,9 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
           buf.tz[k] = static_cast<float>(tgt->z[kk] - g.gz);
           buf.self[k] = t.same_as_sources ? kk : std::numeric_limits<std::uint32_t>::max();
         }
-        kernel::group_kernel(lists, buf.tx.data(), buf.ty.data(), buf.tz.data(), buf.self.data(), nt,
-                             wp.soft, wp.quadrupole, buf.ax.data(), buf.ay.data(), buf.az.data(),
-                             buf.pot.data());
+        kernel::group_kernel(lists, buf.tx.data(), buf.ty.data(), buf.tz.data(), buf.self.data(),
+                             nt, wp.soft, wp.quadrupole, buf.ax.data(), buf.ay.data(),
+                             buf.az.data(), buf.pot.data());
         for (std::size_t k = 0; k < nt; ++k) {
           const std::uint32_t o = tgt->index[g.begin + k];
           t.ax[o] = wp.G * buf.ax[k];

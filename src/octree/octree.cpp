@@ -1,4 +1,3 @@
-#include "multizoom/core/parallel.hpp"
 #include "multizoom/octree/octree.hpp"
 
 #include <omp.h>
@@ -8,6 +7,7 @@
 #include <numeric>
 
 #include "multizoom/core/morton.hpp"
+#include "multizoom/core/parallel.hpp"
 
 namespace multizoom {
 
@@ -188,7 +188,8 @@ void build_octree(Octree& t, const double* px, const double* py, const double* p
     std::vector<std::size_t> next;
     bool any = false;
     for (std::size_t i : frontier) {
-      if (top.end[i] - top.begin[i] > static_cast<std::uint32_t>(leaf_size) && top.level[i] < kBits) {
+      if (top.end[i] - top.begin[i] > static_cast<std::uint32_t>(leaf_size) &&
+          top.level[i] < kBits) {
         split(top, i, t.key);
         any = true;
         for (std::size_t c = 0; c < top.n_child[i]; ++c)
@@ -241,7 +242,8 @@ void build_octree(Octree& t, const double* px, const double* py, const double* p
       t.begin[d] = b.begin[k];
       t.end[d] = b.end[k];
       t.n_child[d] = b.n_child[k];
-      t.first_child[d] = b.first_child[k] < 0 ? -1 : static_cast<std::int32_t>(map(b.first_child[k]));
+      t.first_child[d] =
+          b.first_child[k] < 0 ? -1 : static_cast<std::int32_t>(map(b.first_child[k]));
       level[d] = b.level[k];
       prefix[d] = b.prefix[k];
     }

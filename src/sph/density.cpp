@@ -188,10 +188,10 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
           const double xa = t.x[j] - box.c[0], ya = t.y[j] - box.c[1], za = t.z[j] - box.c[2];
           sel.resize(cand.n + kSelectPad);
           // A superset of the candidates within R (single precision); the sums test r < H exactly.
-          const std::size_t ns = select_within(
-              cand.fx.data(), cand.fy.data(), cand.fz.data(), nullptr, cand.n,
-              static_cast<float>(xa), static_cast<float>(ya), static_cast<float>(za), 0.0f,
-              static_cast<float>(R), sel.data());
+          const std::size_t ns =
+              select_within(cand.fx.data(), cand.fy.data(), cand.fz.data(), nullptr, cand.n,
+                            static_cast<float>(xa), static_cast<float>(ya), static_cast<float>(za),
+                            0.0f, static_cast<float>(R), sel.data());
           // Padded with never-interacting entries to whole vectors (pair_loops.hpp).
           const std::size_t np = (ns + kPairPad - 1) / kPairPad * kPairPad;
           lr2.resize(np);

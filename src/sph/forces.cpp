@@ -214,10 +214,10 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
                                fb[a]};
           // The candidates within reach of this target.
           // A superset of them (single precision); force_sums tests r < (H_a + H_b) / 2 exactly.
-          const std::size_t ns = select_within(
-              cand.fx.data(), cand.fy.data(), cand.fz.data(), bHf.data(), nc,
-              static_cast<float>(ta.x), static_cast<float>(ta.y), static_cast<float>(ta.z),
-              static_cast<float>(ta.H), 0.0f, sel.data());
+          const std::size_t ns =
+              select_within(cand.fx.data(), cand.fy.data(), cand.fz.data(), bHf.data(), nc,
+                            static_cast<float>(ta.x), static_cast<float>(ta.y),
+                            static_cast<float>(ta.z), static_cast<float>(ta.H), 0.0f, sel.data());
           const std::size_t np = pad_selection(sel.data(), ns, static_cast<std::uint32_t>(nc));
           const ForceCandidates list{cand.x.data(),
                                      cand.y.data(),

@@ -44,8 +44,12 @@ struct GasTree {
     build_octree(tree, x.data(), y.data(), z.data(), m.data(), n, lo, size, 32);
   }
 
-  std::size_t n_gas() const { return gas.size(); }
-  bool is_ghost(std::size_t member_index) const { return member_index >= gas.size(); }
+  std::size_t n_gas() const {
+    return gas.size();
+  }
+  bool is_ghost(std::size_t member_index) const {
+    return member_index >= gas.size();
+  }
 
   // The particle set and index of member k.
   std::pair<const Particles*, std::size_t> member(const Particles& p, const Particles& ghosts,

@@ -10,6 +10,10 @@
 #include <cstdint>
 #include <vector>
 
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#endif
+
 #include "multizoom/core/parallel.hpp"
 #include "multizoom/octree/neighbours.hpp"
 
@@ -134,10 +138,57 @@ bool gather(const Octree& t, const std::vector<WalkCell>& cells, const Periodici
     }
     // Members themselves closer than r to the group box (a leaf's cell overhangs its members),
     // selected without branches: each is written, and kept by advancing the count.
-    out.reserve_more(n.end - n.begin);
+    out.reserve_more(n.end - n.begin + 8);  // + 8: whole-vector stores past the count
     const double r2 = r * r;
     std::size_t k = out.n;
-    for (std::uint32_t j = n.begin; j < n.end; ++j) {
+    std::uint32_t j = n.begin;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+    // Eight members at a time, the kept ones compressed to the front of each store (intrinsics
+    // with explicit zero sources: GCC 12 warns on those built on undefined vectors).
+    {
+      const __m512d ox = _mm512_set1_pd(shift[0]), oy = _mm512_set1_pd(shift[1]),
+                    oz = _mm512_set1_pd(shift[2]);
+      const __m512d cx = _mm512_set1_pd(g.c[0]), cy = _mm512_set1_pd(g.c[1]),
+                    cz = _mm512_set1_pd(g.c[2]);
+      const __m512d hx = _mm512_set1_pd(g.half[0]), hy = _mm512_set1_pd(g.half[1]),
+                    hz = _mm512_set1_pd(g.half[2]);
+      const __m512d zero = _mm512_setzero_pd(), vr2 = _mm512_set1_pd(r2);
+      const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+      for (; j < n.end; j += 8) {
+        const std::uint32_t left = n.end - j;
+        const __mmask8 live =
+            left >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << left) - 1u);
+        const __m512d qx =
+            _mm512_sub_pd(_mm512_add_pd(_mm512_maskz_loadu_pd(live, &t.x[j]), ox), cx);
+        const __m512d qy =
+            _mm512_sub_pd(_mm512_add_pd(_mm512_maskz_loadu_pd(live, &t.y[j]), oy), cy);
+        const __m512d qz =
+            _mm512_sub_pd(_mm512_add_pd(_mm512_maskz_loadu_pd(live, &t.z[j]), oz), cz);
+        const __m512d ex =
+            _mm512_mask_max_pd(zero, 0xff, zero, _mm512_sub_pd(_mm512_abs_pd(qx), hx));
+        const __m512d ey =
+            _mm512_mask_max_pd(zero, 0xff, zero, _mm512_sub_pd(_mm512_abs_pd(qy), hy));
+        const __m512d ez =
+            _mm512_mask_max_pd(zero, 0xff, zero, _mm512_sub_pd(_mm512_abs_pd(qz), hz));
+        const __m512d ee = _mm512_add_pd(
+            _mm512_add_pd(_mm512_mul_pd(ex, ex), _mm512_mul_pd(ey, ey)), _mm512_mul_pd(ez, ez));
+        const __mmask8 m = _mm512_mask_cmp_pd_mask(live, ee, vr2, _CMP_LT_OQ);
+        const __m512d mass = _mm512_maskz_loadu_pd(live, &t.m[j]);
+        _mm512_storeu_pd(&out.x[k], _mm512_maskz_compress_pd(m, qx));
+        _mm512_storeu_pd(&out.y[k], _mm512_maskz_compress_pd(m, qy));
+        _mm512_storeu_pd(&out.z[k], _mm512_maskz_compress_pd(m, qz));
+        _mm512_storeu_pd(&out.m[k], _mm512_maskz_compress_pd(m, mass));
+        _mm256_storeu_ps(&out.fx[k], _mm256_maskz_compress_ps(m, _mm512_maskz_cvtpd_ps(0xff, qx)));
+        _mm256_storeu_ps(&out.fy[k], _mm256_maskz_compress_ps(m, _mm512_maskz_cvtpd_ps(0xff, qy)));
+        _mm256_storeu_ps(&out.fz[k], _mm256_maskz_compress_ps(m, _mm512_maskz_cvtpd_ps(0xff, qz)));
+        const __m256i ids = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(j)), iota);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(&out.idx[k]),
+                            _mm256_maskz_compress_epi32(m, ids));
+        k += static_cast<std::size_t>(__builtin_popcount(m));
+      }
+    }
+#endif
+    for (; j < n.end; ++j) {
       const double qx = t.x[j] + shift[0] - g.c[0], qy = t.y[j] + shift[1] - g.c[1],
                    qz = t.z[j] + shift[2] - g.c[2];
       const double ex = std::max(0.0, std::abs(qx) - g.half[0]),

@@ -90,8 +90,7 @@ ForceSums force_sums_k(const ForceParams& prm, const ForceTarget& ta, const Forc
     if constexpr (Co) mu *= fac_mu;
     const double cab = 0.5 * (a.c + b.c[j]);
     const double rhoab = 0.5 * (a.rho + b.rho[j]);
-    const double visc =
-        (-alpha * cab * mu + beta * mu * mu) / rhoab * 0.5 * (a.fb + b.fb[j]);
+    const double visc = (-alpha * cab * mu + beta * mu * mu) / rhoab * 0.5 * (a.fb + b.fb[j]);
     const double f = in ? b.m[j] * (a.pr + b.pr[j] + visc) * dWdr * invr : 0.0;
     ax -= f * dx;
     ay -= f * dy;

@@ -44,8 +44,8 @@ ForceSums force_sums(const ForceParams& prm, const ForceTarget& a, const ForceCa
 // test again: results do not depend on the slack.
 inline constexpr float kSelectSlack = 1e-4f;
 // Pair lists are padded to a multiple of this with a sentinel entry (a massless point at
-// kSentinelDistance, or r^2 = kSentinelR2) that never interacts: the vectorised loops then run whole
-// vectors (8 doubles with AVX-512) and no scalar remainder.
+// kSentinelDistance, or r^2 = kSentinelR2) that never interacts: the vectorised loops then run
+// whole vectors (8 doubles with AVX-512) and no scalar remainder.
 inline constexpr std::size_t kPairPad = 8;
 inline constexpr double kSentinelDistance = 1e30;
 inline constexpr double kSentinelR2 = 1e300;

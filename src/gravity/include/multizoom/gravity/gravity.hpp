@@ -22,20 +22,20 @@ enum class Opening {
 
 /// Validated parameters of the `gravity` section.
 struct Params {
-  bool enabled = true;         ///< gravity on or off
-  double G = 1.0;              ///< Newton's constant in internal units (from the `units` section)
-  double softening = 0.0;      ///< softening length eps (Plummer, or Plummer-equivalent for spline)
-  bool spline = false;         ///< cubic-spline softening with support h = 2.8 eps (else Plummer)
-  std::string method = "tree"; ///< "tree" or "direct"
-  double opening_angle = 0.8;  ///< tree opening angle theta (geometric criterion)
+  bool enabled = true;     ///< gravity on or off
+  double G = 1.0;          ///< Newton's constant in internal units (from the `units` section)
+  double softening = 0.0;  ///< softening length eps (Plummer, or Plummer-equivalent for spline)
+  bool spline = false;     ///< cubic-spline softening with support h = 2.8 eps (else Plummer)
+  std::string method = "tree";           ///< "tree" or "direct"
+  double opening_angle = 0.8;            ///< tree opening angle theta (geometric criterion)
   Opening opening = Opening::Geometric;  ///< opening criterion
-  double tolerance = 0.005;    ///< relative criterion tolerance alpha
-  bool quadrupole = true;      ///< quadrupole moments in the tree expansion (else monopole only)
-  int leaf_size = 24;          ///< most particles in a tree leaf
-  int group_size = 128;        ///< most targets sharing one tree walk
-  double box = 0.0;            ///< periodic cube side (0: isolated); set from the `box` section
-  int ewald_table = 32;        ///< Ewald correction table intervals per axis on [0, L/2]
-  double ewald_cut = 0.125;    ///< correction summed over nodes of side <= ewald_cut * L
+  double tolerance = 0.005;              ///< relative criterion tolerance alpha
+  bool quadrupole = true;    ///< quadrupole moments in the tree expansion (else monopole only)
+  int leaf_size = 24;        ///< most particles in a tree leaf
+  int group_size = 128;      ///< most targets sharing one tree walk
+  double box = 0.0;          ///< periodic cube side (0: isolated); set from the `box` section
+  int ewald_table = 32;      ///< Ewald correction table intervals per axis on [0, L/2]
+  double ewald_cut = 0.125;  ///< correction summed over nodes of side <= ewald_cut * L
 };
 
 /// Spline support per Plummer-equivalent softening length (GADGET's convention: h = 2.8 eps gives
