@@ -7,8 +7,9 @@
 //    relative criterion (tolerance 0.005, previous accelerations valid) or theta = 0.8.
 //  - BM_Kernel*: the interaction kernels (src/gravity/kernels.cpp) on synthetic lists:
 //    interactions per second.
-//  - BM_PeakFMA<C>: C = 8, 10, 12 independent AVX2 single-precision FMA chains: the core's peak
-//    flop rate.
+//  - BM_PeakFMA<C>: C = 8, 10, 12 independent AVX2 single-precision FMA chains, and
+//    BM_PeakFMA512<C> (C = 8, 12, 16) the same with AVX-512 where built for it: the core's peak
+//    flop rate for 256- and 512-bit vectors.
 //  - BM_EwaldLookup: interpolations of the tabulated Ewald correction per second.
 // Counters: particles/s (targets per wall second), node_int/part and part_int/part (interactions
 // per particle from TreeStats), build_s and walk_s (seconds per computation, TreeStats; the walk
@@ -20,7 +21,7 @@
 
 #include "bench_main.hpp"
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if (defined(__AVX2__) && defined(__FMA__)) || defined(__AVX512F__)
 #include <immintrin.h>
 #endif
 
@@ -249,6 +250,31 @@ void BM_PeakFMA(benchmark::State& state) {
 BENCHMARK_TEMPLATE(BM_PeakFMA, 8);
 BENCHMARK_TEMPLATE(BM_PeakFMA, 10);
 BENCHMARK_TEMPLATE(BM_PeakFMA, 12);
+#endif
+
+#if defined(__AVX512F__)
+// The same with 512-bit vectors (16 lanes), where the build targets AVX-512: the kernels are
+// compiled for 512-bit vectors (src/gravity/CMakeLists.txt), so this is the peak they are held to.
+template <int C>
+void BM_PeakFMA512(benchmark::State& state) {
+  const std::int64_t loops = 1 << 16;
+  const __m512 a = _mm512_set1_ps(0.999999f), b = _mm512_set1_ps(1e-7f);
+  __m512 x[C];
+  for (int c = 0; c < C; ++c) x[c] = _mm512_set1_ps(1.0f + 0.1f * static_cast<float>(c));
+  for (auto _ : state) {
+    for (std::int64_t i = 0; i < loops; ++i) {
+#pragma GCC unroll 16
+      for (int c = 0; c < C; ++c) x[c] = _mm512_fmadd_ps(x[c], a, b);
+    }
+    for (int c = 0; c < C; ++c) benchmark::DoNotOptimize(x[c]);
+  }
+  state.counters["flops"] = benchmark::Counter(
+      static_cast<double>(loops) * C * 16 * 2 * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+}
+BENCHMARK_TEMPLATE(BM_PeakFMA512, 8);
+BENCHMARK_TEMPLATE(BM_PeakFMA512, 12);
+BENCHMARK_TEMPLATE(BM_PeakFMA512, 16);
 #endif
 
 // ---- Ewald correction lookups -------------------------------------------------------------------
