@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "multizoom/core/memory.hpp"
 #include "multizoom/core/timers.hpp"
 #include "multizoom/gravity/direct.hpp"
 #include "multizoom/gravity/tree.hpp"
@@ -86,6 +87,7 @@ void header() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  multizoom::keep_freed_memory();  // as the multizoom executable (core/memory.hpp)
   const std::size_t n = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 100000;
   const int threads = env_int("THREADS", 1);
   const int repeat = env_int("REPEAT", 3);

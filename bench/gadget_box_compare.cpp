@@ -23,6 +23,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "multizoom/core/memory.hpp"
 #include "multizoom/core/timers.hpp"
 #include "multizoom/gravity/direct.hpp"
 #include "multizoom/gravity/tree.hpp"
@@ -46,6 +47,7 @@ double cpu_seconds() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  multizoom::keep_freed_memory();  // as the multizoom executable (core/memory.hpp)
   const int threads = env_int("THREADS", 2);
   const int repeat = env_int("REPEAT", 5);
   std::vector<double> tols;

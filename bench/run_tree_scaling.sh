@@ -100,7 +100,7 @@ peak = max(v for k, v in best.items() if k.startswith("BM_PeakFMA"))
 # Floating-point operations per interaction, counted in the AVX2 loops that GCC generates from
 # src/gravity/kernels.cpp (FMA = 2, rsqrt = 1; see bench/README.md).
 flops = {"BM_KernelQuadrupole": 60, "BM_KernelMonopole": 25, "BM_KernelParticles": 25}
-print(f"peak (best of 8, 10, 12 AVX2 FMA chains, one core): {peak / 1e9:.1f} GFLOP/s single precision")
+print(f"peak (best of the AVX2 and, where built, AVX-512 FMA chains, one core): {peak / 1e9:.1f} GFLOP/s single precision")
 print("| kernel | list length | interactions/s | flops/interaction | GFLOP/s | fraction of peak |")
 print("|---|---:|---:|---:|---:|---:|")
 for name, v in best.items():

@@ -164,7 +164,8 @@ inline WalkCount count_walk(const multizoom::Octree& t, const multizoom::Periodi
 
 // The gas tree as the SPH loops build it (src/sph/gas_tree.hpp: root cube = the periodic box,
 // leaves of at most 16 particles; `leaf` to try others).
-inline void build_gas_tree(multizoom::Octree& t, const multizoom::Particles& p, int leaf = 16) {
+inline void build_gas_tree(multizoom::Octree& t, const multizoom::Particles& p,
+                           int leaf = multizoom::sph::kGasLeafSize) {
   build_octree(t, p.x.data(), p.y.data(), p.z.data(), p.mass.data(), p.size(), {0.0, 0.0, 0.0}, 1.0,
                leaf);
 }

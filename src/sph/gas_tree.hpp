@@ -12,6 +12,10 @@
 
 namespace multizoom::sph {
 
+// Leaf size of the gas tree (32: fewer cells to test per group walk than 16, measured in
+// bench/README.md).
+inline constexpr int kGasLeafSize = 32;
+
 struct GasTree {
   std::vector<std::size_t> gas;  // indices of the gas particles in p (members 0..n_gas-1)
   std::size_t n_ghost = 0;       // ghosts are members n_gas..n_gas+n_ghost-1, index k - n_gas
@@ -41,7 +45,7 @@ struct GasTree {
     } else {
       bounding_cube(x.data(), y.data(), z.data(), n, lo, size);
     }
-    build_octree(tree, x.data(), y.data(), z.data(), m.data(), n, lo, size, 32);
+    build_octree(tree, x.data(), y.data(), z.data(), m.data(), n, lo, size, kGasLeafSize);
   }
 
   std::size_t n_gas() const {
