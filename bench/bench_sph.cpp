@@ -129,7 +129,7 @@ void BM_SphGroupGather(benchmark::State& state, std::size_t n, double ngb, int t
   const multizoom::Periodicity per = bench::unit_box();
   multizoom::Octree t;
   bench::build_gas_tree(t, p);
-  const std::vector<std::uint32_t> groups = sph::target_groups(t, sph::kGroupSize);
+  const std::vector<sph::TargetRange> groups = sph::target_groups(t, sph::kGroupSize);
   const std::vector<sph::WalkCell> cells = sph::walk_cells(t);
   const auto ng = static_cast<std::ptrdiff_t>(groups.size());
   omp_set_num_threads(threads);
@@ -142,15 +142,14 @@ void BM_SphGroupGather(benchmark::State& state, std::size_t n, double ngb, int t
       sph::Candidates cand;
 #pragma omp for schedule(dynamic, 1)
       for (std::ptrdiff_t g = 0; g < ng; ++g) {
-        const std::uint32_t node = groups[static_cast<std::size_t>(g)];
+        const auto grp = groups[static_cast<std::size_t>(g)];
         double R = 0;
-        for (std::uint32_t j = t.begin[node]; j < t.end[node]; ++j)
-          R = std::max(R, p.hsml[t.index[j]]);
+        for (std::uint32_t j = grp.begin; j < grp.end; ++j) R = std::max(R, p.hsml[t.index[j]]);
         R *= 1.08;
-        const sph::GroupBox box = sph::group_box(t, node);
+        const sph::GroupBox box = sph::group_box(t, grp);
         sph::gather(
             t, cells, per, box, [R](const sph::WalkCell&) { return R; }, stack, cand);
-        scanned += static_cast<double>(cand.n) * (t.end[node] - t.begin[node]);
+        scanned += static_cast<double>(cand.n) * (grp.end - grp.begin);
       }
     }
   }  // scanned is used below: nothing to keep alive (DoNotOptimize on a double garbles it, GCC 12)

@@ -151,7 +151,7 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
   // Groups of targets share one candidate list of radius R = 1.08 max H_start; a target whose
   // iteration needs H > R (rare: a large change of H, or a cold start) is redone with per-target
   // tree queries, as is every target of a group whose list cannot use one image per leaf.
-  const std::vector<std::uint32_t> groups = target_groups(t, kGroupSize);
+  const std::vector<TargetRange> groups = target_groups(t, kGroupSize);
   const std::vector<WalkCell> cells = walk_cells(t);
   const std::ptrdiff_t ng = static_cast<std::ptrdiff_t>(groups.size());
   int max_it = 0;
@@ -165,19 +165,19 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
     std::vector<std::uint32_t> sel;
 #pragma omp for schedule(dynamic, 1)
     for (std::ptrdiff_t g = 0; g < ng; ++g) {
-      const std::uint32_t node = groups[static_cast<std::size_t>(g)];
+      const auto grp = groups[static_cast<std::size_t>(g)];
       auto start_h = [&](std::size_t i) {
         return p.hsml[i] > 0 ? std::min(p.hsml[i], hmax) : std::min(h0, hmax);
       };
       double R = 0;
-      for (std::uint32_t j = t.begin[node]; j < t.end[node]; ++j)
+      for (std::uint32_t j = grp.begin; j < grp.end; ++j)
         if (!gt.is_ghost(t.index[j])) R = std::max(R, start_h(gas[t.index[j]]));
       if (R == 0) continue;  // ghosts only
       R = std::min(1.08 * R, hmax);
-      const GroupBox box = group_box(t, node);
+      const GroupBox box = group_box(t, grp);
       const bool fast = gather(
           t, cells, per, box, [R](const WalkCell&) { return R; }, stack, cand);
-      for (std::uint32_t j = t.begin[node]; j < t.end[node]; ++j) {
+      for (std::uint32_t j = grp.begin; j < grp.end; ++j) {
         if (gt.is_ghost(t.index[j])) continue;
         const std::size_t i = gas[t.index[j]];
         double H = start_h(i);

@@ -149,7 +149,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
     return ForceSums{ax, ay, az, du, vsig};
   };
 
-  const std::vector<std::uint32_t> groups = target_groups(t, kGroupSize);
+  const std::vector<TargetRange> groups = target_groups(t, kGroupSize);
   std::vector<WalkCell> cells = walk_cells(t);
   for (std::size_t k = 0; k < cells.size(); ++k) cells[k].hmax = hmax[k];
   const std::ptrdiff_t ng = static_cast<std::ptrdiff_t>(groups.size());
@@ -163,12 +163,12 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
     std::vector<std::uint32_t> sel;
 #pragma omp for schedule(dynamic, 1)
     for (std::ptrdiff_t g = 0; g < ng; ++g) {
-      const std::uint32_t node = groups[static_cast<std::size_t>(g)];
+      const auto grp = groups[static_cast<std::size_t>(g)];
       double HG = 0;  // largest H of the group's targets
-      for (std::uint32_t a = t.begin[node]; a < t.end[node]; ++a)
+      for (std::uint32_t a = grp.begin; a < grp.end; ++a)
         if (!ghost[a]) HG = std::max(HG, H[a]);
       if (HG == 0) continue;  // ghosts only
-      const GroupBox box = group_box(t, node);
+      const GroupBox box = group_box(t, grp);
       const bool fast = gather(
           t, cells, per, box, [HG](const WalkCell& k) { return 0.5 * (HG + k.hmax); }, stack, cand);
       const std::size_t nc = cand.n;
@@ -197,7 +197,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
         brho[nc] = 1.0;
         sel.resize(nc + kSelectPad);
       }
-      for (std::uint32_t a = t.begin[node]; a < t.end[node]; ++a) {
+      for (std::uint32_t a = grp.begin; a < grp.end; ++a) {
         if (ghost[a]) continue;
         ForceSums fs;
         if (fast) {

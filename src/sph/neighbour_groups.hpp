@@ -21,21 +21,47 @@ namespace multizoom::sph {
 
 inline constexpr std::uint32_t kGroupSize = 32;
 
-// Nodes holding at most `max_size` members whose parent holds more (or the root): a partition of
-// the members into contiguous ranges of the tree order.
-inline std::vector<std::uint32_t> target_groups(const Octree& t, std::uint32_t max_size) {
-  std::vector<std::uint32_t> out, stack{0};
-  if (t.n_nodes() == 0) return out;
-  while (!stack.empty()) {
-    const std::uint32_t i = stack.back();
-    stack.pop_back();
-    if (t.leaf(i) || t.end[i] - t.begin[i] <= max_size) {
-      out.push_back(i);
+// A group of targets: a contiguous range of the tree order.
+struct TargetRange {
+  std::uint32_t begin, end;
+};
+
+// The groups below node i (see target_groups), appended to `out` in tree order.
+inline void target_groups_below(const Octree& t, std::uint32_t i, std::uint32_t max_size,
+                                std::vector<TargetRange>& out) {
+  if (t.leaf(i) || t.end[i] - t.begin[i] <= max_size) {
+    out.push_back({t.begin[i], t.end[i]});
+    return;
+  }
+  // Children cover consecutive ranges: runs of small ones are merged, large ones split further.
+  const std::uint32_t f = static_cast<std::uint32_t>(t.first_child[i]);
+  TargetRange run{t.begin[f], t.begin[f]};
+  for (std::uint32_t c = f; c < f + t.n_child[i]; ++c) {
+    const std::uint32_t count = t.end[c] - t.begin[c];
+    if (count > max_size && !t.leaf(c)) {
+      if (run.end > run.begin) out.push_back(run);
+      target_groups_below(t, c, max_size, out);
+      run = {t.end[c], t.end[c]};
       continue;
     }
-    const std::uint32_t f = static_cast<std::uint32_t>(t.first_child[i]);
-    for (std::uint32_t c = f + t.n_child[i]; c-- > f;) stack.push_back(c);
+    if (run.end > run.begin && run.end - run.begin + count > max_size) {
+      out.push_back(run);
+      run = {t.begin[c], t.begin[c]};
+    }
+    run.end = t.end[c];
   }
+  if (run.end > run.begin) out.push_back(run);
+}
+
+// A partition of the members into groups of at most `max_size` (a leaf larger than that is one
+// group): nodes holding at most `max_size` members whose parent holds more, with consecutive
+// sibling nodes merged while together they hold at most `max_size`. A node just above the limit
+// then gives two or three groups rather than up to eight small ones (a jittered lattice of 100^3
+// has cells of about 30 members whose children hold about 4: without merging the groups held 12
+// targets on average, and each group costs one walk).
+inline std::vector<TargetRange> target_groups(const Octree& t, std::uint32_t max_size) {
+  std::vector<TargetRange> out;
+  if (t.n_nodes() > 0) target_groups_below(t, 0, max_size, out);
   return out;
 }
 
@@ -45,9 +71,10 @@ struct GroupBox {
   double half[3];  // half extent per axis
 };
 
-inline GroupBox group_box(const Octree& t, std::uint32_t node) {
+/// The bounding box of the members r.
+inline GroupBox group_box(const Octree& t, TargetRange r) {
   double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  for (std::uint32_t j = t.begin[node]; j < t.end[node]; ++j) {
+  for (std::uint32_t j = r.begin; j < r.end; ++j) {
     const double p[3] = {t.x[j], t.y[j], t.z[j]};
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::min(lo[a], p[a]);
