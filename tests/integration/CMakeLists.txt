@@ -69,11 +69,11 @@ multizoom_integration_test(comoving_gas TIMEOUT 900)
 # loaded shared cores, nearly all tree gravity).
 multizoom_integration_test(zeldovich_pancake_gas SCRIPT zeldovich_pancake ARGS gas TIMEOUT 900)
 # The pancake zoom acceptance (examples/pancake, both cases at the paper's resolutions, 25^3 / 50^3
-# and 32^3 / 64^3; ~10 min on two cores).
+# and 32^3 / 64^3; 337 s on the two Zen 5 cores of 2026-12-17, 562 s on the earlier Zen 1).
 multizoom_integration_test(pancake_zoom_acceptance SCRIPT pancake_zoom ARGS paper LABELS long TIMEOUT 7200)
 
 # Issue 4 acceptance problems. The acceptance runs at full size are `long` (Sedov 40^3 to t = 0.05:
-# ~2 min; Evrard 2e4 particles to t = 3: ~10-25 min on two shared cores); the quick variants (a 24^3
+# ~2 min; Evrard 2e4 particles to t = 3: ~10-25 min on two shared Zen 1 cores, 82 s on Zen 5); the quick variants (a 24^3
 # Sedov lattice; an Evrard sphere of fewer particles to t = 0.8) run in the default set.
 multizoom_integration_test(sedov ARGS quick TIMEOUT 900)
 multizoom_integration_test(sedov_acceptance SCRIPT sedov ARGS acceptance LABELS long TIMEOUT 3600)
