@@ -73,8 +73,9 @@ multizoom_integration_test(zeldovich_pancake_gas SCRIPT zeldovich_pancake ARGS g
 multizoom_integration_test(pancake_zoom_acceptance SCRIPT pancake_zoom ARGS paper LABELS long TIMEOUT 7200)
 
 # Issue 4 acceptance problems. The acceptance runs at full size are `long` (Sedov 40^3 to t = 0.05:
-# ~2 min; Evrard 2e4 particles to t = 3: ~10-25 min on two shared Zen 1 cores, 82 s on Zen 5); the quick variants (a 24^3
-# Sedov lattice; an Evrard sphere of fewer particles to t = 0.8) run in the default set.
+# ~2 min; Evrard 2e4 particles to t = 3: ~10-25 min on two shared Zen 1 cores, 82 s on Zen 5);
+# the quick variants (a 24^3 Sedov lattice; an Evrard sphere of fewer particles to t = 0.8) run in
+# the default set.
 multizoom_integration_test(sedov ARGS quick TIMEOUT 900)
 multizoom_integration_test(sedov_acceptance SCRIPT sedov ARGS acceptance LABELS long TIMEOUT 3600)
 multizoom_integration_test(evrard ARGS quick TIMEOUT 900)
