@@ -36,7 +36,7 @@
 #include <sstream>
 #include <string>
 
-#include "multizoom/core/memory.hpp"
+#include "bench_main.hpp"
 #include "multizoom/core/timers.hpp"
 #include "neighbour_groups.hpp"
 #include "sph_common.hpp"
@@ -222,7 +222,6 @@ void add(const std::string& name, F f, A... a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  multizoom::keep_freed_memory();  // as the multizoom executable (core/memory.hpp)
   for (std::size_t n : sizes()) {
     const std::string sn = "/N:" + std::to_string(n);
     for (int th : {1, 2})
@@ -243,9 +242,5 @@ int main(int argc, char** argv) {
         add("BM_SphStep" + s, BM_SphStep, n, ngb, th);
       }
   }
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return bench::run_benchmarks(argc, argv);
 }

@@ -158,7 +158,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
   {
     std::vector<std::uint32_t> stack;
     Candidates cand;
-    std::vector<double> bH, bvx, bvy, bvz, bm, bpr, bc, brho, bfb;  // candidates
+    std::vector<double> bH, bvx, bvy, bvz, bpr, bc, brho, bfb;  // candidates (masses: cand.m)
     std::vector<float> bHf;
     std::vector<std::uint32_t> sel;
 #pragma omp for schedule(dynamic, 1)
@@ -176,7 +176,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
         // Entry nc is a sentinel far away with no mass: each target's selection is padded with it
         // to a multiple of kPairPad, so that force_sums runs whole vectors only.
         cand.reserve_more(1);
-        for (auto* v : {&bH, &bvx, &bvy, &bvz, &bm, &bpr, &bc, &brho, &bfb}) v->resize(nc + 1);
+        for (auto* v : {&bH, &bvx, &bvy, &bvz, &bpr, &bc, &brho, &bfb}) v->resize(nc + 1);
         bHf.resize(nc + 1);
         for (std::size_t k = 0; k < nc; ++k) {
           const std::uint32_t b = cand.idx[k];
@@ -185,14 +185,13 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
           bvx[k] = vx[b];
           bvy[k] = vy[b];
           bvz[k] = vz[b];
-          bm[k] = t.m[b];
           bpr[k] = pr[b];
           bc[k] = c[b];
           brho[k] = rho[b];
           bfb[k] = fb[b];
         }
         cand.x[nc] = cand.y[nc] = cand.z[nc] = kSentinelDistance;
-        bH[nc] = bvx[nc] = bvy[nc] = bvz[nc] = bm[nc] = bpr[nc] = bc[nc] = bfb[nc] = 0.0;
+        bH[nc] = bvx[nc] = bvy[nc] = bvz[nc] = cand.m[nc] = bpr[nc] = bc[nc] = bfb[nc] = 0.0;
         bHf[nc] = 0.0f;
         brho[nc] = 1.0;
         sel.resize(nc + kSelectPad);
@@ -226,7 +225,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
                                      bvx.data(),
                                      bvy.data(),
                                      bvz.data(),
-                                     bm.data(),
+                                     cand.m.data(),
                                      bpr.data(),
                                      bc.data(),
                                      brho.data(),
