@@ -2,7 +2,8 @@
 # Times variants of one Google Benchmark row interleaved, best of ROUNDS runs each: the way to
 # compare settings on a machine whose speed drifts from minute to minute (bench/README.md,
 # "Machines"). Each variant is a string of environment assignments (e.g. "TREE_LEAF=24
-# TREE_GROUP=128") or "-" for none.
+# TREE_GROUP=128") or "-" for none; an assignment BIN=PATH runs the executable PATH instead (two
+# builds compared: "BIN=/tmp/base/build/bench/bench_sph" "-").
 #
 # Usage: bench/interleave.sh ROUNDS EXECUTABLE FILTER VARIANT...
 #   bench/interleave.sh 5 build/bench/bench_tree 'BM_TreeHernquist/N:100000/threads:1' \
@@ -19,9 +20,11 @@ variants=("$@")
 declare -A best
 for ((r = 0; r < rounds; ++r)); do
   for v in "${variants[@]}"; do
-    envs=()
-    [[ $v != - ]] && read -r -a envs <<<"$v"
-    t=$(env "${envs[@]}" OMP_WAIT_POLICY=passive "$exe" --benchmark_filter="$filter" \
+    envs=() run=$exe
+    [[ $v != - ]] && read -r -a words <<<"$v" && for w in "${words[@]}"; do
+      if [[ $w == BIN=* ]]; then run=${w#BIN=}; else envs+=("$w"); fi
+    done
+    t=$(env "${envs[@]}" OMP_WAIT_POLICY=passive "$run" --benchmark_filter="$filter" \
       --benchmark_min_time=0.5 2>/dev/null | awk '/real_time|^BM_/ && NF > 3 {print $2; exit}')
     [[ -z $t ]] && { echo "no timing for '$v' ($filter)" >&2; exit 1; }
     if [[ -z ${best[$v]:-} ]] || awk -v a="$t" -v b="${best[$v]}" 'BEGIN {exit !(a < b)}'; then

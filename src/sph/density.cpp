@@ -163,7 +163,7 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
     Candidates cand;
     std::vector<double> lr2, lm;
     std::vector<std::uint32_t> sel;
-#pragma omp for schedule(dynamic, 1)
+#pragma omp for schedule(dynamic, kGroupChunk)
     for (std::ptrdiff_t g = 0; g < ng; ++g) {
       const auto grp = groups[static_cast<std::size_t>(g)];
       auto start_h = [&](std::size_t i) {
@@ -193,26 +193,17 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
                             static_cast<float>(xa), static_cast<float>(ya), static_cast<float>(za),
                             0.0f, static_cast<float>(R), sel.data());
           // Padded with never-interacting entries to whole vectors (pair_loops.hpp).
-          const std::size_t np = (ns + kPairPad - 1) / kPairPad * kPairPad;
-          lr2.resize(np);
-          lm.resize(np);
-          for (std::size_t k = 0; k < ns; ++k) {
-            const std::uint32_t c = sel[k];
-            const double dx = cand.x[c] - xa, dy = cand.y[c] - ya, dz = cand.z[c] - za;
-            lr2[k] = dx * dx + dy * dy + dz * dz;
-            lm[k] = cand.m[c];
-          }
-          for (std::size_t k = ns; k < np; ++k) {
-            lr2[k] = kSentinelR2;
-            lm[k] = 0.0;
-          }
+          lr2.resize(ns + kPairPad);
+          lm.resize(ns + kPairPad);
+          const std::size_t np =
+              pair_list(cand.x.data(), cand.y.data(), cand.z.data(), cand.m.data(), sel.data(), ns,
+                        xa, ya, za, lr2.data(), lm.data());
           auto listed = [&](double h) {
             if (h > R) {
               abort = true;
               return Sums{};
             }
-            return to_sums(density_sums(prm.kernel, lr2.data(), lm.data(), lr2.size(), h),
-                           prm.kernel, h);
+            return to_sums(density_sums(prm.kernel, lr2.data(), lm.data(), np, h), prm.kernel, h);
           };
           it = solve_h(H, hmax, prm, listed, s, ok, abort);
         }

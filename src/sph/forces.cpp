@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -49,27 +50,33 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
     throw std::logic_error("sph::compute_forces: the Balsara switch needs the velocity gradients");
   const Octree& t = gt.tree;
   const std::size_t n = t.index.size();  // gas and ghosts
-  // Per-particle state in tree order, and the largest H below each node (children after parents,
-  // so a reverse sweep fills it bottom-up).
-  std::vector<double> H(n), rho(n), P(n), c(n), vx(n), vy(n), vz(n), pr(n), fb(n, 1.0);
-  std::vector<std::uint8_t> ghost(n);
+  // Per-particle state in tree order, one cache line each, and entry n: a sentinel that never
+  // interacts (no H, no pressure; the padding of each pair list points to it). Filled in parallel
+  // (no serial zeroing first).
+  std::unique_ptr<ForceState[]> state(new ForceState[n + 1]);
+  ForceState* const S = state.get();
+  S[n] = ForceState{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0};
+  std::unique_ptr<std::uint8_t[]> ghost_buf(new std::uint8_t[n]);
+  std::uint8_t* const ghost = ghost_buf.get();
   const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static) if (sn > kParallelThreshold)
   for (std::ptrdiff_t js = 0; js < sn; ++js) {
     const std::size_t j = static_cast<std::size_t>(js);
     const auto [src, i] = gt.member(p, ghosts, t.index[j]);
     ghost[j] = gt.is_ghost(t.index[j]);
-    H[j] = src->hsml[i];
-    rho[j] = src->rho[i];
-    P[j] = (prm.gamma - 1.0) * src->rho[i] * src->u[i];
-    c[j] = std::sqrt(prm.gamma * P[j] / src->rho[i]);
-    pr[j] = P[j] / (src->rho[i] * src->rho[i]);
-    vx[j] = src->vx[i];
-    vy[j] = src->vy[i];
-    vz[j] = src->vz[i];
+    ForceState& s = S[j];
+    s.H = src->hsml[i];
+    s.rho = src->rho[i];
+    const double P = (prm.gamma - 1.0) * src->rho[i] * src->u[i];
+    s.c = std::sqrt(prm.gamma * P / src->rho[i]);
+    s.pr = P / (src->rho[i] * src->rho[i]);
+    s.vx = src->vx[i];
+    s.vy = src->vy[i];
+    s.vz = src->vz[i];
+    s.fb = 1.0;
     if (prm.balsara && !ghost[j]) {
       const double dv = std::abs(grad->div[i]);
-      fb[j] = dv / (dv + grad->curl[i] + 1e-4 * c[j] / (0.5 * H[j]) + 1e-300);
+      s.fb = dv / (dv + grad->curl[i] + 1e-4 * s.c / (0.5 * s.H) + 1e-300);
     }
   }
   // Leaves in parallel, then the internal nodes bottom-up (a reverse sweep: children follow
@@ -80,7 +87,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
   for (std::ptrdiff_t is = 0; is < nn; ++is) {
     const std::size_t i = static_cast<std::size_t>(is);
     if (t.leaf(i))
-      for (std::uint32_t j = t.begin[i]; j < t.end[i]; ++j) hmax[i] = std::max(hmax[i], H[j]);
+      for (std::uint32_t j = t.begin[i]; j < t.end[i]; ++j) hmax[i] = std::max(hmax[i], S[j].H);
   }
   for (std::size_t i = t.n_nodes(); i-- > 0;) {
     if (t.leaf(i)) continue;
@@ -93,14 +100,14 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
   const ComovingFactors& cf = prm.comoving;
   const bool co = cf.enabled;
   auto walk_one = [&](std::size_t a, std::vector<std::uint32_t>& stack) {
-    double ax = 0, ay = 0, az = 0, du = 0, vsig = c[a];
+    double ax = 0, ay = 0, az = 0, du = 0, vsig = S[a].c;
     stack.clear();
     stack.push_back(0);
     while (!stack.empty()) {
       const std::uint32_t node = stack.back();
       stack.pop_back();
       // A pair interacts when r < (H_a + H_b) / 2 <= (H_a + hmax) / 2.
-      const double reach = 0.5 * (H[a] + hmax[node]);
+      const double reach = 0.5 * (S[a].H + hmax[node]);
       const double ex = std::max(0.0, std::abs(per.wrap(t.x[a] - t.gx[node], 0)) - t.half[node]);
       const double ey = std::max(0.0, std::abs(per.wrap(t.y[a] - t.gy[node], 1)) - t.half[node]);
       const double ez = std::max(0.0, std::abs(per.wrap(t.z[a] - t.gz[node], 2)) - t.half[node]);
@@ -115,10 +122,10 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
         const double dx = per.wrap(t.x[a] - t.x[b], 0), dy = per.wrap(t.y[a] - t.y[b], 1),
                      dz = per.wrap(t.z[a] - t.z[b], 2);
         const double r2 = dx * dx + dy * dy + dz * dz;
-        const double Hab = 0.5 * (H[a] + H[b]);
+        const double Hab = 0.5 * (S[a].H + S[b].H);
         if (r2 >= Hab * Hab || r2 == 0.0) continue;
         const double r = std::sqrt(r2);
-        const double dvx = vx[a] - vx[b], dvy = vy[a] - vy[b], dvz = vz[a] - vz[b];
+        const double dvx = S[a].vx - S[b].vx, dvy = S[a].vy - S[b].vy, dvz = S[a].vz - S[b].vz;
         const double vr = dvx * dx + dvy * dy + dvz * dz;
         // Comoving runs: the viscosity sees the Hubble flow (forces.hpp).
         const double vrc = co ? vr + cf.hubble_a2 * r2 : vr;
@@ -127,23 +134,23 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
           const double h = 0.5 * Hab;
           double mu = h * vrc / (r2 + 0.01 * h * h);
           if (co) mu *= cf.fac_mu;
-          const double cab = 0.5 * (c[a] + c[b]);
-          const double rhoab = 0.5 * (rho[a] + rho[b]);
-          visc = (-prm.alpha * cab * mu + prm.beta * mu * mu) / rhoab * 0.5 * (fb[a] + fb[b]);
+          const double cab = 0.5 * (S[a].c + S[b].c);
+          const double rhoab = 0.5 * (S[a].rho + S[b].rho);
+          visc = (-prm.alpha * cab * mu + prm.beta * mu * mu) / rhoab * 0.5 * (S[a].fb + S[b].fb);
         }
         const double vsr = co ? cf.fac_mu * vrc : vr;
-        vsig = std::max(vsig, c[a] + c[b] - 3.0 * std::min(0.0, vsr / r));
+        vsig = std::max(vsig, S[a].c + S[b].c - 3.0 * std::min(0.0, vsr / r));
         // grad_a W = dW/dr r_ab / r.
         const double g = kernel_dWdr(prm.kernel, r, Hab) / r;
-        const double f = t.m[b] * (pr[a] + pr[b] + visc) * g;
+        const double f = t.m[b] * (S[a].pr + S[b].pr + visc) * g;
         ax -= f * dx;
         ay -= f * dy;
         az -= f * dz;
         if (co)
-          du += asym ? t.m[b] * g * (pr[a] * vr + 0.5 * visc * vrc)
-                     : 0.5 * t.m[b] * g * ((pr[a] + pr[b]) * vr + visc * vrc);
+          du += asym ? t.m[b] * g * (S[a].pr * vr + 0.5 * visc * vrc)
+                     : 0.5 * t.m[b] * g * ((S[a].pr + S[b].pr) * vr + visc * vrc);
         else
-          du += asym ? t.m[b] * (pr[a] + 0.5 * visc) * g * vr : 0.5 * f * vr;
+          du += asym ? t.m[b] * (S[a].pr + 0.5 * visc) * g * vr : 0.5 * f * vr;
       }
     }
     return ForceSums{ax, ay, az, du, vsig};
@@ -158,79 +165,46 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
   {
     std::vector<std::uint32_t> stack;
     Candidates cand;
-    std::vector<double> bH, bvx, bvy, bvz, bpr, bc, brho, bfb;  // candidates (masses: cand.m)
-    std::vector<float> bHf;
+    std::vector<float> bHf;  // candidates' H for the selection
     std::vector<std::uint32_t> sel;
-#pragma omp for schedule(dynamic, 1)
+#pragma omp for schedule(dynamic, kGroupChunk)
     for (std::ptrdiff_t g = 0; g < ng; ++g) {
       const auto grp = groups[static_cast<std::size_t>(g)];
       double HG = 0;  // largest H of the group's targets
       for (std::uint32_t a = grp.begin; a < grp.end; ++a)
-        if (!ghost[a]) HG = std::max(HG, H[a]);
+        if (!ghost[a]) HG = std::max(HG, S[a].H);
       if (HG == 0) continue;  // ghosts only
       const GroupBox box = group_box(t, grp);
       const bool fast = gather(
           t, cells, per, box, [HG](const WalkCell& k) { return 0.5 * (HG + k.hmax); }, stack, cand);
       const std::size_t nc = cand.n;
       if (fast) {
-        // Entry nc is a sentinel far away with no mass: each target's selection is padded with it
-        // to a multiple of kPairPad, so that force_sums runs whole vectors only.
+        // Entry nc is a sentinel far away with no mass and the sentinel state: each target's
+        // selection is padded with it to a multiple of kPairPad, so that force_sums runs whole
+        // vectors only.
         cand.reserve_more(1);
-        for (auto* v : {&bH, &bvx, &bvy, &bvz, &bpr, &bc, &brho, &bfb}) v->resize(nc + 1);
         bHf.resize(nc + 1);
-        for (std::size_t k = 0; k < nc; ++k) {
-          const std::uint32_t b = cand.idx[k];
-          bH[k] = H[b];
-          bHf[k] = static_cast<float>(H[b]);
-          bvx[k] = vx[b];
-          bvy[k] = vy[b];
-          bvz[k] = vz[b];
-          bpr[k] = pr[b];
-          bc[k] = c[b];
-          brho[k] = rho[b];
-          bfb[k] = fb[b];
-        }
+        for (std::size_t k = 0; k < nc; ++k) bHf[k] = static_cast<float>(S[cand.idx[k]].H);
         cand.x[nc] = cand.y[nc] = cand.z[nc] = kSentinelDistance;
-        bH[nc] = bvx[nc] = bvy[nc] = bvz[nc] = cand.m[nc] = bpr[nc] = bc[nc] = bfb[nc] = 0.0;
+        cand.m[nc] = 0.0;
+        cand.idx[nc] = static_cast<std::uint32_t>(n);
         bHf[nc] = 0.0f;
-        brho[nc] = 1.0;
         sel.resize(nc + kSelectPad);
       }
       for (std::uint32_t a = grp.begin; a < grp.end; ++a) {
         if (ghost[a]) continue;
         ForceSums fs;
         if (fast) {
-          const ForceTarget ta{t.x[a] - box.c[0],
-                               t.y[a] - box.c[1],
-                               t.z[a] - box.c[2],
-                               H[a],
-                               vx[a],
-                               vy[a],
-                               vz[a],
-                               pr[a],
-                               c[a],
-                               rho[a],
-                               fb[a]};
+          const ForceTarget ta{t.x[a] - box.c[0], t.y[a] - box.c[1], t.z[a] - box.c[2], S[a]};
           // The candidates within reach of this target.
           // A superset of them (single precision); force_sums tests r < (H_a + H_b) / 2 exactly.
           const std::size_t ns =
               select_within(cand.fx.data(), cand.fy.data(), cand.fz.data(), bHf.data(), nc,
                             static_cast<float>(ta.x), static_cast<float>(ta.y),
-                            static_cast<float>(ta.z), static_cast<float>(ta.H), 0.0f, sel.data());
+                            static_cast<float>(ta.z), static_cast<float>(ta.s.H), 0.0f, sel.data());
           const std::size_t np = pad_selection(sel.data(), ns, static_cast<std::uint32_t>(nc));
-          const ForceCandidates list{cand.x.data(),
-                                     cand.y.data(),
-                                     cand.z.data(),
-                                     bH.data(),
-                                     bvx.data(),
-                                     bvy.data(),
-                                     bvz.data(),
-                                     cand.m.data(),
-                                     bpr.data(),
-                                     bc.data(),
-                                     brho.data(),
-                                     bfb.data(),
-                                     np};
+          const ForceCandidates list{
+              cand.x.data(), cand.y.data(), cand.z.data(), cand.m.data(), cand.idx.data(), S, np};
           fs = force_sums(prm, ta, list, sel.data());
         } else {
           fs = walk_one(a, stack);
@@ -240,7 +214,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
         hay[i] = fs.ay;
         haz[i] = fs.az;
         dudt[i] = fs.du;
-        min_dt = std::min(min_dt, H[a] / fs.vsig);
+        min_dt = std::min(min_dt, S[a].H / fs.vsig);
       }
     }
   }

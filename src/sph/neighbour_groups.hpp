@@ -20,6 +20,10 @@
 namespace multizoom::sph {
 
 inline constexpr std::uint32_t kGroupSize = 32;
+// Groups handed to a thread at a time (dynamic schedule): consecutive groups are neighbours in
+// space and write neighbouring results, so handing them out one by one to alternating threads
+// makes the threads share cache lines (8: -7 % per step on 2 threads at 1e5 particles).
+inline constexpr int kGroupChunk = 8;
 
 // A group of targets: a contiguous range of the tree order.
 struct TargetRange {

@@ -11,31 +11,102 @@ namespace multizoom::sph {
 
 namespace {
 
+// Lane operations shared by the scalar loops (T = double, masks bool) and the AVX-512 force loop
+// (T = __m512d, masks __mmask8): one body of pair arithmetic serves both. GCC's vector types take
+// the ordinary arithmetic operators, a scalar operand being broadcast.
+inline double vsqrt(double x) {
+  return std::sqrt(x);
+}
+inline double vmin(double a, double b) {
+  return std::min(a, b);
+}
+inline double vmax(double a, double b) {
+  return std::max(a, b);
+}
+inline bool lt(double a, double b) {
+  return a < b;
+}
+inline bool le(double a, double b) {
+  return a <= b;
+}
+inline bool both(bool a, bool b) {
+  return a && b;
+}
+inline double pick(bool m, double a, double b) {
+  return m ? a : b;
+}  // m ? a : b
+template <class T>
+inline T splat(double v);
+template <>
+inline double splat<double>(double v) {
+  return v;
+}
+#if defined(__AVX512F__)
+// (Masked forms with explicit sources: GCC 12 warns on the plain ones, built on undefined vectors.)
+using V8 = __m512d;
+inline V8 vsqrt(V8 x) {
+  return _mm512_mask_sqrt_pd(x, 0xff, x);
+}
+inline V8 vmin(V8 a, V8 b) {
+  return _mm512_mask_min_pd(a, 0xff, a, b);
+}
+inline V8 vmax(V8 a, V8 b) {
+  return _mm512_mask_max_pd(a, 0xff, a, b);
+}
+inline __mmask8 lt(V8 a, V8 b) {
+  return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ);
+}
+inline __mmask8 le(V8 a, V8 b) {
+  return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ);
+}
+inline __mmask8 both(__mmask8 a, __mmask8 b) {
+  return static_cast<__mmask8>(a & b);
+}
+inline V8 pick(__mmask8 m, V8 a, V8 b) {
+  return _mm512_mask_blend_pd(m, b, a);
+}
+template <>
+inline V8 splat<V8>(double v) {
+  return _mm512_set1_pd(v);
+}
+// Sum and maximum of the lanes, in lane order.
+inline double hsum(V8 x) {
+  alignas(64) double l[8];
+  _mm512_store_pd(l, x);
+  return ((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7]));
+}
+inline double hmax(V8 x) {
+  alignas(64) double l[8];
+  _mm512_store_pd(l, x);
+  return *std::max_element(l, l + 8);
+}
+#endif
+
 // Branch-free w(q) and dw/dq for q in [0, 1) (callers mask q >= 1).
-template <KernelType K>
-inline double w_of(double q) {
-  const double a = 1.0 - q;
+template <KernelType K, class T>
+inline T w_of(T q) {
+  const T a = 1.0 - q;
   if constexpr (K == KernelType::CubicSpline) {
-    const double inner = 1.0 - 6.0 * q * q + 6.0 * q * q * q, outer = 2.0 * a * a * a;
-    return q <= 0.5 ? inner : outer;
+    const T inner = 1.0 - 6.0 * q * q + 6.0 * q * q * q, outer = 2.0 * a * a * a;
+    return pick(le(q, splat<T>(0.5)), inner, outer);
   } else if constexpr (K == KernelType::WendlandC2) {
     return a * a * a * a * (1.0 + 4.0 * q);
   } else {
-    const double a3 = a * a * a;
+    const T a3 = a * a * a;
     return a3 * a3 * (1.0 + 6.0 * q + 35.0 / 3.0 * q * q);
   }
 }
 
-template <KernelType K>
-inline double dw_of(double q) {
-  const double a = 1.0 - q;
+template <KernelType K, class T>
+inline T dw_of(T q) {
+  const T a = 1.0 - q;
   if constexpr (K == KernelType::CubicSpline) {
-    const double inner = -12.0 * q + 18.0 * q * q, outer = -6.0 * a * a;
-    return q <= 0.5 ? inner : outer;
+    const T inner = -12.0 * q + 18.0 * q * q, outer = -6.0 * a * a;
+    return pick(le(q, splat<T>(0.5)), inner, outer);
   } else if constexpr (K == KernelType::WendlandC2) {
     return -20.0 * q * a * a * a;
   } else {
-    const double a5 = a * a * a * a * a;
+    const T a5 = a * a * a * a * a;
     return -56.0 / 3.0 * q * a5 * (1.0 + 5.0 * q);
   }
 }
@@ -57,58 +128,105 @@ KernelSums density_sums_k(const double* r2, const double* m, std::size_t n, doub
   return {sw, sdw, smw, static_cast<std::size_t>(cnt)};
 }
 
-// Co: comoving variables (forces.hpp); without it the code is the non-comoving loop unchanged.
+// The loop invariants of one target's force sums.
+struct ForceConsts {
+  double sigma, alpha, beta, hubble_a2, fac_mu;
+  bool asym;
+};
+
+// The sums of one target (lane values).
+// Adds the pair terms of target a against neighbours b (lane values; forces.hpp has the
+// equations) to the lanes of `s`. Co: comoving variables; without it the non-comoving scheme.
+// Pairs outside r < (H_a + H_b) / 2, or at r = 0, add nothing.
+template <KernelType K, bool Co, class T>
+inline void pair_terms(const ForceTarget& a, const ForceConsts& k, T bx, T by, T bz, T bm, T bH,
+                       T bvx, T bvy, T bvz, T bpr, T bc, T brho, T bfb, T& sax, T& say, T& saz,
+                       T& sdu, T& svsig) {
+  const T dx = a.x - bx, dy = a.y - by, dz = a.z - bz;
+  const T r2 = dx * dx + dy * dy + dz * dz;
+  const T Hab = 0.5 * (a.s.H + bH);
+  const auto in = both(lt(r2, Hab * Hab), lt(splat<T>(0.0), r2));
+  const T r = vsqrt(vmax(r2, splat<T>(1e-300)));
+  const T invr = 1.0 / r, invH = 1.0 / Hab;
+  const T q = vmin(r * invH, splat<T>(1.0));
+  const T invH2 = invH * invH;
+  const T dWdr = k.sigma * invH2 * invH2 * dw_of<K>(q);
+  const T dvx = a.s.vx - bvx, dvy = a.s.vy - bvy, dvz = a.s.vz - bvz;
+  const T vr = dvx * dx + dvy * dy + dvz * dz;
+  const T h = 0.5 * Hab;
+  T vrc = vr;  // the approach speed the viscosity sees
+  if constexpr (Co) vrc = vr + k.hubble_a2 * r2;
+  T mu = pick(lt(vrc, splat<T>(0.0)), h * vrc / (r2 + 0.01 * h * h), splat<T>(0.0));
+  if constexpr (Co) mu = mu * k.fac_mu;
+  const T cab = 0.5 * (a.s.c + bc);
+  const T rhoab = 0.5 * (a.s.rho + brho);
+  const T visc = (-k.alpha * cab * mu + k.beta * mu * mu) / rhoab * (0.5 * (a.s.fb + bfb));
+  const T zero = splat<T>(0.0);
+  const T f = pick(in, bm * (a.s.pr + bpr + visc) * dWdr * invr, zero);
+  sax = sax - f * dx;
+  say = say - f * dy;
+  saz = saz - f * dz;
+  if constexpr (Co) {
+    const T mg = pick(in, bm * dWdr * invr, zero);
+    sdu = sdu + (k.asym ? mg * (a.s.pr * vr + 0.5 * visc * vrc)
+                        : 0.5 * mg * ((a.s.pr + bpr) * vr + visc * vrc));
+    const T vs = a.s.c + bc - 3.0 * vmin(zero, k.fac_mu * vrc * invr);
+    svsig = vmax(svsig, pick(in, vs, zero));
+  } else {
+    const T fa = pick(in, bm * (a.s.pr + 0.5 * visc) * dWdr * invr, zero);
+    sdu = sdu + (k.asym ? fa * vr : 0.5 * f * vr);
+    const T vs = a.s.c + bc - 3.0 * vmin(zero, vr * invr);
+    svsig = vmax(svsig, pick(in, vs, zero));
+  }
+}
+
 template <KernelType K, bool Co>
 ForceSums force_sums_k(const ForceParams& prm, const ForceTarget& ta, const ForceCandidates& b,
                        const std::uint32_t* sel) {
-  const double sigma = kernel_sigma(K);
-  double ax = 0, ay = 0, az = 0, du = 0, vsig = ta.c;
-  const bool asym = prm.energy == EnergyEquation::Asymmetric;
-  const double hubble_a2 = prm.comoving.hubble_a2, fac_mu = prm.comoving.fac_mu;
   // Loop invariants as locals: GCC 12 does not vectorise the loop when it reads them through the
   // references (it cannot hoist the loads past the simd reduction arrays).
-  const double alpha = prm.alpha, beta = prm.beta;
+  const ForceConsts k{
+      kernel_sigma(K),        prm.alpha,           prm.beta,
+      prm.comoving.hubble_a2, prm.comoving.fac_mu, prm.energy == EnergyEquation::Asymmetric};
   const ForceTarget a = ta;
+#if defined(__AVX512F__)
+  // Eight pairs at a time (b.n is a multiple of kPairPad = 8): the candidates' list entries by
+  // gathers, their states as eight cache-line loads transposed into fields (cheaper than eight
+  // gathers). Masked forms, as above.
+  const V8 zero = _mm512_setzero_pd();
+  V8 ax = zero, ay = zero, az = zero, du = zero, vsig = _mm512_set1_pd(a.s.c);
+  auto g32 = [&](__m256i j, const double* base) {
+    return _mm512_mask_i32gather_pd(zero, 0xff, j, base, 8);
+  };
+  auto lo = [](V8 x, V8 y) { return _mm512_mask_unpacklo_pd(x, 0xff, x, y); };
+  auto hi = [](V8 x, V8 y) { return _mm512_mask_unpackhi_pd(x, 0xff, x, y); };
+  auto even = [](V8 x, V8 y) { return _mm512_mask_shuffle_f64x2(x, 0xff, x, y, 0x88); };
+  auto odd = [](V8 x, V8 y) { return _mm512_mask_shuffle_f64x2(x, 0xff, x, y, 0xdd); };
+  for (std::size_t i = 0; i < b.n; i += 8) {
+    const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(sel + i));
+    V8 r[8];
+    for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(&b.s[b.idx[sel[i + l]]].H);
+    // r[l] holds candidate l's fields 0..7; t, u: the two shuffle levels of the transposition.
+    const V8 t0 = lo(r[0], r[1]), t1 = hi(r[0], r[1]), t2 = lo(r[2], r[3]), t3 = hi(r[2], r[3]);
+    const V8 t4 = lo(r[4], r[5]), t5 = hi(r[4], r[5]), t6 = lo(r[6], r[7]), t7 = hi(r[6], r[7]);
+    const V8 u0 = even(t0, t2), u1 = even(t1, t3), u2 = odd(t0, t2), u3 = odd(t1, t3);
+    const V8 u4 = even(t4, t6), u5 = even(t5, t7), u6 = odd(t4, t6), u7 = odd(t5, t7);
+    pair_terms<K, Co, V8>(a, k, g32(j, b.x), g32(j, b.y), g32(j, b.z), g32(j, b.m), even(u0, u4),
+                          even(u1, u5), even(u2, u6), even(u3, u7), odd(u0, u4), odd(u1, u5),
+                          odd(u2, u6), odd(u3, u7), ax, ay, az, du, vsig);
+  }
+  return {hsum(ax), hsum(ay), hsum(az), hsum(du), hmax(vsig)};
+#else
+  double ax = 0, ay = 0, az = 0, du = 0, vsig = a.s.c;
 #pragma omp simd reduction(+ : ax, ay, az, du) reduction(max : vsig)
-  for (std::size_t k = 0; k < b.n; ++k) {
-    const std::size_t j = sel[k];
-    const double dx = a.x - b.x[j], dy = a.y - b.y[j], dz = a.z - b.z[j];
-    const double r2 = dx * dx + dy * dy + dz * dz;
-    const double Hab = 0.5 * (a.H + b.H[j]);
-    const bool in = r2 < Hab * Hab && r2 > 0.0;
-    const double r = std::sqrt(std::max(r2, 1e-300));
-    const double invr = 1.0 / r, invH = 1.0 / Hab;
-    const double q = std::min(r * invH, 1.0);
-    const double invH2 = invH * invH;
-    const double dWdr = sigma * invH2 * invH2 * dw_of<K>(q);
-    const double dvx = a.vx - b.vx[j], dvy = a.vy - b.vy[j], dvz = a.vz - b.vz[j];
-    const double vr = dvx * dx + dvy * dy + dvz * dz;
-    const double h = 0.5 * Hab;
-    double vrc = vr;  // the approach speed the viscosity sees
-    if constexpr (Co) vrc = vr + hubble_a2 * r2;
-    double mu = vrc < 0.0 ? h * vrc / (r2 + 0.01 * h * h) : 0.0;
-    if constexpr (Co) mu *= fac_mu;
-    const double cab = 0.5 * (a.c + b.c[j]);
-    const double rhoab = 0.5 * (a.rho + b.rho[j]);
-    const double visc = (-alpha * cab * mu + beta * mu * mu) / rhoab * 0.5 * (a.fb + b.fb[j]);
-    const double f = in ? b.m[j] * (a.pr + b.pr[j] + visc) * dWdr * invr : 0.0;
-    ax -= f * dx;
-    ay -= f * dy;
-    az -= f * dz;
-    if constexpr (Co) {
-      const double mg = in ? b.m[j] * dWdr * invr : 0.0;
-      du += asym ? mg * (a.pr * vr + 0.5 * visc * vrc)
-                 : 0.5 * mg * ((a.pr + b.pr[j]) * vr + visc * vrc);
-      const double vs = a.c + b.c[j] - 3.0 * std::min(0.0, fac_mu * vrc * invr);
-      vsig = std::max(vsig, in ? vs : 0.0);
-    } else {
-      const double fa = in ? b.m[j] * (a.pr + 0.5 * visc) * dWdr * invr : 0.0;
-      du += asym ? fa * vr : 0.5 * f * vr;
-      const double vs = a.c + b.c[j] - 3.0 * std::min(0.0, vr * invr);
-      vsig = std::max(vsig, in ? vs : 0.0);
-    }
+  for (std::size_t i = 0; i < b.n; ++i) {
+    const std::size_t j = sel[i];
+    const ForceState& s = b.s[b.idx[j]];
+    pair_terms<K, Co, double>(a, k, b.x[j], b.y[j], b.z[j], b.m[j], s.H, s.vx, s.vy, s.vz, s.pr,
+                              s.c, s.rho, s.fb, ax, ay, az, du, vsig);
   }
   return {ax, ay, az, du, vsig};
+#endif
 }
 
 }  // namespace
@@ -144,6 +262,41 @@ ForceSums force_sums(const ForceParams& prm, const ForceTarget& a, const ForceCa
       return force_sums_k<KernelType::WendlandC4, false>(prm, a, b, sel);
   }
   return {};
+}
+
+std::size_t pair_list(const double* x, const double* y, const double* z, const double* mass,
+                      const std::uint32_t* sel, std::size_t n, double xa, double ya, double za,
+                      double* r2, double* m) {
+  const std::size_t np = (n + kPairPad - 1) / kPairPad * kPairPad;
+  std::size_t k = 0;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  // Eight entries at a time by gathers; the last, partial vector with masked gathers and stores.
+  const __m512d zero = _mm512_setzero_pd(), vxa = _mm512_set1_pd(xa), vya = _mm512_set1_pd(ya),
+                vza = _mm512_set1_pd(za), far = _mm512_set1_pd(kSentinelR2);
+  for (; k < n; k += 8) {
+    const std::size_t left = n - k;
+    const __mmask8 live =
+        left >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << left) - 1u);
+    const __m256i j = _mm256_maskz_loadu_epi32(live, sel + k);
+    const __m512d dx = _mm512_mask_i32gather_pd(zero, live, j, x, 8) - vxa;
+    const __m512d dy = _mm512_mask_i32gather_pd(zero, live, j, y, 8) - vya;
+    const __m512d dz = _mm512_mask_i32gather_pd(zero, live, j, z, 8) - vza;
+    _mm512_storeu_pd(r2 + k, _mm512_mask_blend_pd(live, far, dx * dx + dy * dy + dz * dz));
+    _mm512_storeu_pd(m + k, _mm512_mask_i32gather_pd(zero, live, j, mass, 8));
+  }
+#else
+  for (; k < n; ++k) {
+    const std::uint32_t c = sel[k];
+    const double dx = x[c] - xa, dy = y[c] - ya, dz = z[c] - za;
+    r2[k] = dx * dx + dy * dy + dz * dz;
+    m[k] = mass[c];
+  }
+  for (; k < np; ++k) {
+    r2[k] = kSentinelR2;
+    m[k] = 0.0;
+  }
+#endif
+  return np;
 }
 
 std::size_t select_within(const float* x, const float* y, const float* z, const float* H,

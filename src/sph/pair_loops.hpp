@@ -17,15 +17,25 @@ struct KernelSums {
 };
 KernelSums density_sums(KernelType k, const double* r2, const double* m, std::size_t n, double H);
 
-// The candidates of a force group, structure of arrays (positions relative to the group centre).
-struct ForceCandidates {
-  const double *x, *y, *z, *H, *vx, *vy, *vz, *m, *pr, *c, *rho, *fb;
-  std::size_t n;
+// The per-particle state the force loop reads of a neighbour, one cache line per particle (tree
+// order): the pair loop gathers all of a candidate's fields from one line.
+struct alignas(64) ForceState {
+  double H, vx, vy, vz, pr, c, rho, fb;
 };
 
-// One target: the same quantities for particle a.
+// The candidates of a force group: positions relative to the group centre and masses by candidate
+// (the gather's list), and each candidate's ForceState, s[idx[k]].
+struct ForceCandidates {
+  const double *x, *y, *z, *m;
+  const std::uint32_t* idx;
+  const ForceState* s;
+  std::size_t n;  // length of the selection
+};
+
+// One target: its position relative to the group centre and its state.
 struct ForceTarget {
-  double x, y, z, H, vx, vy, vz, pr, c, rho, fb;
+  double x, y, z;
+  ForceState s;
 };
 
 // Accumulated pair terms of one target.
@@ -56,6 +66,13 @@ inline std::size_t pad_selection(std::uint32_t* sel, std::size_t n, std::uint32_
   while (n % kPairPad != 0) sel[n++] = sentinel;
   return n;
 }
+
+// The density loop's pair list of a target at (xa, ya, za): r2[k] = |x_sel[k] - xa|^2 and
+// m[k] = m_sel[k] for k < n, then sentinel entries (r2 = kSentinelR2, m = 0) up to the returned
+// length, the next multiple of kPairPad (r2 and m must hold n + kPairPad - 1 entries).
+std::size_t pair_list(const double* x, const double* y, const double* z, const double* mass,
+                      const std::uint32_t* sel, std::size_t n, double xa, double ya, double za,
+                      double* r2, double* m);
 
 // Entries past the count that select_within may write (whole-vector stores).
 inline constexpr std::size_t kSelectPad = 16;
