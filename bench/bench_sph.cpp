@@ -17,8 +17,8 @@
 //    particles within 1.08 max H of the group's box; list/target = the list each target scans;
 //  - BM_SphDensity/N/ngb/threads: compute_density with H on entry already converged for these
 //    positions (its tree build, one walk with the kernel sums per particle, the tolerance test);
-//  - BM_SphForces/N/ngb/threads: compute_forces (its tree build, the walk to r < (H_i + H_j) / 2,
-//    pressure, viscosity, du/dt);
+//  - BM_SphForces/N/ngb/threads: the force loop as the run calls it (a gas-tree build, the walk to
+//    r < (H_i + H_j) / 2, pressure, viscosity, du/dt; its work storage kept across evaluations);
 //  - BM_SphStep/N/ngb/threads: a full step with every particle active, as the run's hydro step
 //    does it (drift, one gas tree, the density loop from the previous H, the force loop on the same
 //    tree, kick of v and u; dt = 0.1 H_min / c), the particles evolving from one iteration to the
@@ -177,8 +177,13 @@ void BM_SphForces(benchmark::State& state, std::size_t n, double ngb, int thread
   Particles p = converged(n, ngb);
   const auto prm = bench::hydro_params(ngb);
   omp_set_num_threads(threads);
+  const Particles none;
+  sph::GasTree gt;             // rebuilt in place,
+  multizoom::Scratch scratch;  // and kept across evaluations, as the run's HydroWorkspace
   for (auto _ : state) {
-    sph::compute_forces(p, bench::unit_box(), prm.forces, p.hax, p.hay, p.haz, p.dudt);
+    gt.build(p, none, bench::unit_box());
+    sph::forces_on_tree(gt, p, none, bench::unit_box(), prm.forces, nullptr, p.hax, p.hay, p.haz,
+                        p.dudt, scratch);
     benchmark::DoNotOptimize(p.hax.data());
   }
   rates(state, static_cast<double>(p.size()), threads);
@@ -191,10 +196,11 @@ void BM_SphStep(benchmark::State& state, std::size_t n, double ngb, int threads)
   const double dt = bench::step_dt(p);
   omp_set_num_threads(threads);
   multizoom::PhaseTimers timers;
+  sph::HydroWorkspace ws;
   sph::DensityStats st;
   int iters_max = 0;
   for (auto _ : state) {
-    st = bench::full_step(p, per, prm, dt, timers);
+    st = bench::full_step(p, per, prm, dt, timers, ws);
     iters_max = std::max(iters_max, st.max_iterations_used);
   }
   rates(state, static_cast<double>(p.size()), threads);

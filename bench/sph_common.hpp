@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <vector>
@@ -83,12 +84,14 @@ inline double step_dt(const multizoom::Particles& p) {
 
 // One full step with every particle active: drift (periodic wrap), densities and smoothing lengths
 // (starting from the previous H), forces and du/dt (what sph::hydro_step does), kick of v and u.
-// Each phase's wall time is added to `timers` (drift, density, forces, kick). Returns the density
-// stats.
+// Each phase's wall time is added to `timers` (drift, tree, density, forces, kick); `ws` is kept
+// across steps, as the run keeps its HydroWorkspace (the gas tree rebuilt in place, the force
+// loop's work storage). Returns the density stats.
 inline multizoom::sph::DensityStats full_step(multizoom::Particles& p,
                                               const multizoom::Periodicity& per,
                                               const multizoom::sph::HydroParams& prm, double dt,
-                                              multizoom::PhaseTimers& timers) {
+                                              multizoom::PhaseTimers& timers,
+                                              multizoom::sph::HydroWorkspace& ws) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   std::optional<multizoom::ScopedPhase> phase;
   phase.emplace(timers, "drift");
@@ -106,13 +109,15 @@ inline multizoom::sph::DensityStats full_step(multizoom::Particles& p,
   // As the run's hydro_step: one gas tree for both loops.
   phase.emplace(timers, "tree");
   const multizoom::Particles none;
-  const multizoom::sph::GasTree gt(p, none, per);
+  if (!ws.tree) ws.tree = std::make_unique<multizoom::sph::GasTree>();
+  multizoom::sph::GasTree& gt = *ws.tree;
+  gt.build(p, none, per);
   phase.emplace(timers, "density");
   const multizoom::sph::DensityStats st =
       multizoom::sph::density_on_tree(gt, p, none, per, prm.density, nullptr);
   phase.emplace(timers, "forces");
-  multizoom::sph::forces_on_tree(gt, p, none, per, prm.forces, nullptr, p.hax, p.hay, p.haz,
-                                 p.dudt);
+  multizoom::sph::forces_on_tree(gt, p, none, per, prm.forces, nullptr, p.hax, p.hay, p.haz, p.dudt,
+                                 ws.force_state);
   phase.emplace(timers, "kick");
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
@@ -167,7 +172,7 @@ inline WalkCount count_walk(const multizoom::Octree& t, const multizoom::Periodi
 inline void build_gas_tree(multizoom::Octree& t, const multizoom::Particles& p,
                            int leaf = multizoom::sph::kGasLeafSize) {
   build_octree(t, p.x.data(), p.y.data(), p.z.data(), p.mass.data(), p.size(), {0.0, 0.0, 0.0}, 1.0,
-               leaf);
+               leaf, false);  // as the gas tree: no moments
 }
 
 }  // namespace bench

@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   malloc_trim(0);
   const long before = bench::status_kib("VmRSS");
   const bool reset = bench::reset_peak();
-  const auto st = bench::full_step(p, per, prm, dt, timers);
+  multizoom::sph::HydroWorkspace ws;  // the run's work storage: part of the step's peak
+  const auto st = bench::full_step(p, per, prm, dt, timers, ws);
   const long peak = bench::status_kib("VmHWM");
   const double nd = static_cast<double>(p.size());
   const double set_bytes =

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 
 #include "multizoom/core/morton.hpp"
@@ -76,8 +77,11 @@ void build_subtree(NodeBuf& nb, std::size_t root, const std::vector<std::uint64_
 void radix_sort(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& idx) {
   const std::size_t n = keys.size();
   if (std::is_sorted(keys.begin(), keys.end())) return;
-  std::vector<std::uint64_t> k2(n);
-  std::vector<std::uint32_t> i2(n);
+  // Ping-pong between the arrays and uninitialised buffers (no zeroing of 12 bytes per key).
+  std::unique_ptr<std::uint64_t[]> kbuf(new std::uint64_t[n]);
+  std::unique_ptr<std::uint32_t[]> ibuf(new std::uint32_t[n]);
+  std::uint64_t *ks = keys.data(), *kd = kbuf.get();
+  std::uint32_t *is = idx.data(), *id = ibuf.get();
   const bool par = static_cast<std::ptrdiff_t>(n) > 4 * kParallelThreshold;
   const int nt = par ? std::max(1, omp_get_max_threads()) : 1;
   std::vector<std::array<std::size_t, 256>> offset(static_cast<std::size_t>(nt));
@@ -92,7 +96,7 @@ void radix_sort(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& id
       const std::size_t e = n * static_cast<std::size_t>(tid + 1) / static_cast<std::size_t>(nth);
       auto& cnt = offset[static_cast<std::size_t>(tid)];
       cnt.fill(0);
-      for (std::size_t i = b; i < e; ++i) ++cnt[(keys[i] >> sh) & 0xff];
+      for (std::size_t i = b; i < e; ++i) ++cnt[(ks[i] >> sh) & 0xff];
 #pragma omp barrier
 #pragma omp single
       {
@@ -111,14 +115,22 @@ void radix_sort(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& id
       }
       if (!skip)
         for (std::size_t i = b; i < e; ++i) {
-          const std::size_t pos = cnt[(keys[i] >> sh) & 0xff]++;
-          k2[pos] = keys[i];
-          i2[pos] = idx[i];
+          const std::size_t pos = cnt[(ks[i] >> sh) & 0xff]++;
+          kd[pos] = ks[i];
+          id[pos] = is[i];
         }
     }
     if (skip) continue;
-    keys.swap(k2);
-    idx.swap(i2);
+    std::swap(ks, kd);
+    std::swap(is, id);
+  }
+  if (ks != keys.data()) {
+    const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) num_threads(nt) if (par)
+    for (std::ptrdiff_t i = 0; i < sn; ++i) {
+      keys[i] = ks[i];
+      idx[i] = is[i];
+    }
   }
 }
 
@@ -147,7 +159,8 @@ void bounding_cube(const double* x, const double* y, const double* z, std::size_
 }
 
 void build_octree(Octree& t, const double* px, const double* py, const double* pz, const double* pm,
-                  std::size_t n, std::array<double, 3> lo, double size, int leaf_size) {
+                  std::size_t n, std::array<double, 3> lo, double size, int leaf_size,
+                  bool with_moments) {
   t.lo = lo;
   t.size = size;
   // Keys and Morton order.
@@ -251,18 +264,21 @@ void build_octree(Octree& t, const double* px, const double* py, const double* p
 
   // Geometry and moments, children before parents: process nodes in reverse order within the
   // subtrees (parallel), then the top part serially in reverse.
-  t.cx.assign(total, 0);
-  t.cy.assign(total, 0);
-  t.cz.assign(total, 0);
-  t.mass.assign(total, 0);
+  // (Every node's entries are written below: resize, no zeroing, and no reallocation for a tree
+  // rebuilt at the same size.)
+  const std::size_t total_m = with_moments ? total : 0;
+  t.cx.resize(total_m);
+  t.cy.resize(total_m);
+  t.cz.resize(total_m);
+  t.mass.resize(total_m);
+  t.delta.resize(total_m);
+  t.quad.resize(total_m);
+  t.trace2.resize(total_m);
+  t.quadf.resize(total_m);
   t.gx.resize(total);
   t.gy.resize(total);
   t.gz.resize(total);
   t.half.resize(total);
-  t.delta.resize(total);
-  t.quad.assign(total, {});
-  t.trace2.assign(total, 0);
-  t.quadf.assign(total, {});
   auto moments = [&](std::size_t i) {
     const auto c = morton_decode(prefix[i]);
     const double cellsize = size / static_cast<double>(1u << level[i]);
@@ -271,6 +287,7 @@ void build_octree(Octree& t, const double* px, const double* py, const double* p
     t.gx[i] = lo[0] + c[0] * unit + 0.5 * cellsize;
     t.gy[i] = lo[1] + c[1] * unit + 0.5 * cellsize;
     t.gz[i] = lo[2] + c[2] * unit + 0.5 * cellsize;
+    if (!with_moments) return;
     double M = 0, X = 0, Y = 0, Z = 0, T = 0;
     std::array<double, 6> Q{};
     if (t.first_child[i] < 0) {

@@ -33,14 +33,15 @@ ForceStats compute_forces(const Particles& p, const Particles& ghosts, const Per
                           std::vector<double>& hax, std::vector<double>& hay,
                           std::vector<double>& haz, std::vector<double>& dudt) {
   const GasTree gt(p, ghosts, per);
-  return forces_on_tree(gt, p, ghosts, per, prm, grad, hax, hay, haz, dudt);
+  Scratch scratch;
+  return forces_on_tree(gt, p, ghosts, per, prm, grad, hax, hay, haz, dudt, scratch);
 }
 
 ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles& ghosts,
                           const Periodicity& per, const ForceParams& prm,
                           const VelocityGradients* grad, std::vector<double>& hax,
                           std::vector<double>& hay, std::vector<double>& haz,
-                          std::vector<double>& dudt) {
+                          std::vector<double>& dudt, Scratch& scratch) {
   ForceStats out;
   const std::size_t n_all = p.size();
   for (auto* v : {&hax, &hay, &haz, &dudt}) v->assign(n_all, 0.0);
@@ -53,8 +54,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
   // Per-particle state in tree order, one cache line each, and entry n: a sentinel that never
   // interacts (no H, no pressure; the padding of each pair list points to it). Filled in parallel
   // (no serial zeroing first).
-  std::unique_ptr<ForceState[]> state(new ForceState[n + 1]);
-  ForceState* const S = state.get();
+  ForceState* const S = scratch.get<ForceState>(n + 1);
   S[n] = ForceState{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0};
   std::unique_ptr<std::uint8_t[]> ghost_buf(new std::uint8_t[n]);
   std::uint8_t* const ghost = ghost_buf.get();

@@ -8,6 +8,7 @@
 
 #include "multizoom/core/parallel.hpp"
 #include "multizoom/core/particles.hpp"
+#include "multizoom/core/scratch.hpp"
 #include "multizoom/octree/neighbours.hpp"
 
 namespace multizoom::sph {
@@ -19,33 +20,55 @@ inline constexpr int kGasLeafSize = 32;
 struct GasTree {
   std::vector<std::size_t> gas;  // indices of the gas particles in p (members 0..n_gas-1)
   std::size_t n_ghost = 0;       // ghosts are members n_gas..n_gas+n_ghost-1, index k - n_gas
-  Octree tree;                   // over every member
+  Octree tree;                   // over every member (topology, cells and members only)
 
+  GasTree() = default;
   GasTree(const Particles& p, const Particles& ghosts, const Periodicity& per) {
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.type[i] == static_cast<std::uint8_t>(Species::Gas)) gas.push_back(i);
-    if (gas.empty()) return;  // ghosts alone need nothing computed
+    build(p, ghosts, per);
+  }
+
+  // (Re)builds over the gas of p and the ghosts, reusing the arrays of an earlier build.
+  void build(const Particles& p, const Particles& ghosts, const Periodicity& per) {
+    const std::size_t np = p.size();
+    gas.resize(np);
+    std::size_t ng = 0;
+    for (std::size_t i = 0; i < np; ++i) {
+      gas[ng] = i;
+      ng += p.type[i] == static_cast<std::uint8_t>(Species::Gas) ? 1 : 0;
+    }
+    gas.resize(ng);
+    n_ghost = 0;
+    if (gas.empty()) {
+      tree = Octree{};
+      return;  // ghosts alone need nothing computed
+    }
     n_ghost = ghosts.size();
     const std::size_t n = gas.size() + n_ghost;
-    std::vector<double> x(n), y(n), z(n), m(n);
-    const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
+    // Members' coordinates: p's own arrays when every particle is gas and there are no ghosts,
+    // else copies (filled in parallel).
+    const double *x = p.x.data(), *y = p.y.data(), *z = p.z.data(), *m = p.mass.data();
+    if (n != np) {
+      for (auto* v : {&cx_, &cy_, &cz_, &cm_}) v->resize(n);
+      const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static) if (sn > kParallelThreshold)
-    for (std::ptrdiff_t ks = 0; ks < sn; ++ks) {
-      const std::size_t k = static_cast<std::size_t>(ks);
-      const auto [src, i] = member(p, ghosts, k);
-      x[k] = src->x[i];
-      y[k] = src->y[i];
-      z[k] = src->z[i];
-      m[k] = src->mass[i];
+      for (std::ptrdiff_t ks = 0; ks < sn; ++ks) {
+        const std::size_t k = static_cast<std::size_t>(ks);
+        const auto [src, i] = member(p, ghosts, k);
+        cx_[k] = src->x[i];
+        cy_[k] = src->y[i];
+        cz_[k] = src->z[i];
+        cm_[k] = src->mass[i];
+      }
+      x = cx_.data(), y = cy_.data(), z = cz_.data(), m = cm_.data();
     }
     std::array<double, 3> lo{};
     double size = 0;
     if (fully_periodic(per)) {
       size = std::max({per.box[0], per.box[1], per.box[2]});
     } else {
-      bounding_cube(x.data(), y.data(), z.data(), n, lo, size);
+      bounding_cube(x, y, z, n, lo, size);
     }
-    build_octree(tree, x.data(), y.data(), z.data(), m.data(), n, lo, size, kGasLeafSize);
+    build_octree(tree, x, y, z, m, n, lo, size, kGasLeafSize, false);
   }
 
   std::size_t n_gas() const {
@@ -64,6 +87,9 @@ struct GasTree {
   static bool fully_periodic(const Periodicity& per) {
     return per.box[0] > 0 && per.box[1] > 0 && per.box[2] > 0;
   }
+
+ private:
+  std::vector<double> cx_, cy_, cz_, cm_;  // members' coordinates and masses when copied
 };
 
 struct DensityParams;
@@ -73,7 +99,8 @@ struct DensityStats;
 struct VelocityGradients;
 
 // compute_density and compute_forces on a tree already built over the same positions (the run's
-// hydro step builds one for both loops).
+// hydro step builds one for both loops); the force loop's per-particle state lives in `scratch`
+// (kept across steps by the caller: HydroWorkspace).
 DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& ghosts,
                              const Periodicity& per, const DensityParams& prm,
                              VelocityGradients* grad);
@@ -81,6 +108,6 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
                           const Periodicity& per, const ForceParams& prm,
                           const VelocityGradients* grad, std::vector<double>& hax,
                           std::vector<double>& hay, std::vector<double>& haz,
-                          std::vector<double>& dudt);
+                          std::vector<double>& dudt, Scratch& scratch);
 
 }  // namespace multizoom::sph

@@ -63,13 +63,21 @@ HydroParams parse_hydro(const YAML::Node& s, const std::string& origin) {
   return h;
 }
 
+HydroWorkspace::HydroWorkspace() = default;
+HydroWorkspace::~HydroWorkspace() = default;
+HydroWorkspace::HydroWorkspace(HydroWorkspace&&) noexcept = default;
+HydroWorkspace& HydroWorkspace::operator=(HydroWorkspace&&) noexcept = default;
+
 HydroStats hydro_step(Particles& p, const Particles& ghosts, const Periodicity& per,
                       const HydroParams& prm, HydroWorkspace& ws) {
   HydroStats st;
   VelocityGradients* grad = prm.forces.balsara ? &ws.grad : nullptr;
-  const GasTree gt(p, ghosts, per);  // one tree for both loops: the positions do not change
+  if (!ws.tree) ws.tree = std::make_unique<GasTree>();
+  GasTree& gt = *ws.tree;
+  gt.build(p, ghosts, per);  // one tree for both loops: the positions do not change
   st.density = density_on_tree(gt, p, ghosts, per, prm.density, grad);
-  st.forces = forces_on_tree(gt, p, ghosts, per, prm.forces, grad, p.hax, p.hay, p.haz, p.dudt);
+  st.forces = forces_on_tree(gt, p, ghosts, per, prm.forces, grad, p.hax, p.hay, p.haz, p.dudt,
+                             ws.force_state);
   return st;
 }
 

@@ -3,9 +3,11 @@
 /// of the gas particles, as the run loop calls it.
 #include <yaml-cpp/yaml.h>
 
+#include <memory>
 #include <string>
 
 #include "multizoom/config/schema.hpp"
+#include "multizoom/core/scratch.hpp"
 #include "multizoom/sph/density.hpp"
 #include "multizoom/sph/forces.hpp"
 
@@ -30,9 +32,22 @@ struct HydroStats {
   ForceStats forces;     ///< the force loop (signal velocities)
 };
 
+struct GasTree;  // src/sph/gas_tree.hpp
+
 /// Scratch arrays kept between evaluations (no reallocation once warm).
 struct HydroWorkspace {
-  VelocityGradients grad;  ///< div v and |curl v| (filled when the Balsara switch is on)
+  VelocityGradients grad;         ///< div v and |curl v| (filled when the Balsara switch is on)
+  Scratch force_state;            ///< the force loop's per-particle state (64 bytes per particle)
+  std::unique_ptr<GasTree> tree;  ///< the gas tree, rebuilt in place at each evaluation
+
+  /// An empty workspace.
+  HydroWorkspace();
+  /// Frees the workspace.
+  ~HydroWorkspace();
+  /// Moves a workspace.
+  HydroWorkspace(HydroWorkspace&&) noexcept;
+  /// Moves a workspace.
+  HydroWorkspace& operator=(HydroWorkspace&&) noexcept;
 };
 
 /// Densities, smoothing lengths, accelerations p.hax/hay/haz and p.dudt of every gas particle,
