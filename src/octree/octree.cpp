@@ -267,18 +267,10 @@ void build_octree(Octree& t, const double* px, const double* py, const double* p
   // (Every node's entries are written below: resize, no zeroing, and no reallocation for a tree
   // rebuilt at the same size.)
   const std::size_t total_m = with_moments ? total : 0;
-  t.cx.resize(total_m);
-  t.cy.resize(total_m);
-  t.cz.resize(total_m);
-  t.mass.resize(total_m);
-  t.delta.resize(total_m);
+  for (auto* v : {&t.cx, &t.cy, &t.cz, &t.mass, &t.delta, &t.trace2}) v->resize(total_m);
   t.quad.resize(total_m);
-  t.trace2.resize(total_m);
   t.quadf.resize(total_m);
-  t.gx.resize(total);
-  t.gy.resize(total);
-  t.gz.resize(total);
-  t.half.resize(total);
+  for (auto* v : {&t.gx, &t.gy, &t.gz, &t.half}) v->resize(total);
   auto moments = [&](std::size_t i) {
     const auto c = morton_decode(prefix[i]);
     const double cellsize = size / static_cast<double>(1u << level[i]);
