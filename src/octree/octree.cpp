@@ -94,9 +94,12 @@ void radix_sort(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& id
       const int nth = omp_get_num_threads();
       const std::size_t b = n * static_cast<std::size_t>(tid) / static_cast<std::size_t>(nth);
       const std::size_t e = n * static_cast<std::size_t>(tid + 1) / static_cast<std::size_t>(nth);
-      auto& cnt = offset[static_cast<std::size_t>(tid)];
-      cnt.fill(0);
+      // Counts and offsets in a thread-local array: the shared table is touched once per pass
+      // (incrementing it in place had both threads write the cache lines where their rows meet,
+      // and made the sort 3.5x slower on two threads than on one).
+      std::array<std::size_t, 256> cnt{};
       for (std::size_t i = b; i < e; ++i) ++cnt[(ks[i] >> sh) & 0xff];
+      offset[static_cast<std::size_t>(tid)] = cnt;
 #pragma omp barrier
 #pragma omp single
       {
@@ -113,6 +116,7 @@ void radix_sort(std::vector<std::uint64_t>& keys, std::vector<std::uint32_t>& id
           if (total == n) skip = true;
         }
       }
+      cnt = offset[static_cast<std::size_t>(tid)];
       if (!skip)
         for (std::size_t i = b; i < e; ++i) {
           const std::size_t pos = cnt[(ks[i] >> sh) & 0xff]++;
