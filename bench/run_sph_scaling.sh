@@ -114,7 +114,7 @@ for n in Ns:
             print(f"| {b['N']:.3g} | {leaf} | {r[0]:.3f} | {r[1]:.3f} | {1e6 * r[1] / b['N']:.2f} | "
                   f"{b['nodes/part']:.0f} | {b['cand/part']:.0f} | {b['ngb_in_H']:.1f} |")
 print()
-print("Tree build alone (the density and force loops each build one):")
+print("Tree build alone (the gas tree: one per step, shared by the density and force loops):")
 print("| N | threads | build (s) | particles/s | nodes per particle |")
 print("|---:|---:|---:|---:|---:|")
 for n in Ns:
