@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <memory>
 #include <numbers>
 #include <optional>
 #include <vector>
@@ -109,9 +108,7 @@ inline multizoom::sph::DensityStats full_step(multizoom::Particles& p,
   // As the run's hydro_step: one gas tree for both loops.
   phase.emplace(timers, "tree");
   const multizoom::Particles none;
-  if (!ws.tree) ws.tree = std::make_unique<multizoom::sph::GasTree>();
-  multizoom::sph::GasTree& gt = *ws.tree;
-  gt.build(p, none, per);
+  const multizoom::sph::GasTree& gt = multizoom::sph::rebuilt_gas_tree(ws, p, none, per);
   phase.emplace(timers, "density");
   const multizoom::sph::DensityStats st =
       multizoom::sph::density_on_tree(gt, p, none, per, prm.density, nullptr);

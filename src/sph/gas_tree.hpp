@@ -4,12 +4,14 @@
 // p (in p's order) and n_gas.. for the ghosts; tree.index[j] is that member number. The root cube
 // is the periodic box when every axis is periodic, else the bounding cube.
 #include <algorithm>
+#include <memory>
 #include <vector>
 
 #include "multizoom/core/parallel.hpp"
 #include "multizoom/core/particles.hpp"
 #include "multizoom/core/scratch.hpp"
 #include "multizoom/octree/neighbours.hpp"
+#include "multizoom/sph/hydro.hpp"
 
 namespace multizoom::sph {
 
@@ -91,6 +93,14 @@ struct GasTree {
  private:
   std::vector<double> cx_, cy_, cz_, cm_;  // members' coordinates and masses when copied
 };
+
+// The workspace's gas tree, (re)built over p and the ghosts (created on first use).
+inline GasTree& rebuilt_gas_tree(HydroWorkspace& ws, const Particles& p, const Particles& ghosts,
+                                 const Periodicity& per) {
+  if (!ws.tree) ws.tree = std::make_unique<GasTree>();
+  ws.tree->build(p, ghosts, per);
+  return *ws.tree;
+}
 
 struct DensityParams;
 struct ForceParams;

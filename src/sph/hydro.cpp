@@ -72,9 +72,8 @@ HydroStats hydro_step(Particles& p, const Particles& ghosts, const Periodicity& 
                       const HydroParams& prm, HydroWorkspace& ws) {
   HydroStats st;
   VelocityGradients* grad = prm.forces.balsara ? &ws.grad : nullptr;
-  if (!ws.tree) ws.tree = std::make_unique<GasTree>();
-  GasTree& gt = *ws.tree;
-  gt.build(p, ghosts, per);  // one tree for both loops: the positions do not change
+  // One tree for both loops: the positions do not change.
+  const GasTree& gt = rebuilt_gas_tree(ws, p, ghosts, per);
   st.density = density_on_tree(gt, p, ghosts, per, prm.density, grad);
   st.forces = forces_on_tree(gt, p, ghosts, per, prm.forces, grad, p.hax, p.hay, p.haz, p.dudt,
                              ws.force_state);

@@ -34,7 +34,7 @@ inline bool both(bool a, bool b) {
 }
 inline double pick(bool m, double a, double b) {
   return m ? a : b;
-}  // m ? a : b
+}
 template <class T>
 inline T splat(double v);
 template <>
@@ -134,10 +134,10 @@ struct ForceConsts {
   bool asym;
 };
 
-// The sums of one target (lane values).
 // Adds the pair terms of target a against neighbours b (lane values; forces.hpp has the
-// equations) to the lanes of `s`. Co: comoving variables; without it the non-comoving scheme.
-// Pairs outside r < (H_a + H_b) / 2, or at r = 0, add nothing.
+// equations) to the lane sums sax, say, saz, sdu and the lane maximum svsig. Co: comoving
+// variables; without it the non-comoving scheme. Pairs outside r < (H_a + H_b) / 2, or at r = 0,
+// add nothing.
 template <KernelType K, bool Co, class T>
 inline void pair_terms(const ForceTarget& a, const ForceConsts& k, T bx, T by, T bz, T bm, T bH,
                        T bvx, T bvy, T bvz, T bpr, T bc, T brho, T bfb, T& sax, T& say, T& saz,

@@ -1,7 +1,8 @@
 #pragma once
 // Private: the inner loops of the SPH density and force computations over a contiguous list of
-// candidate neighbours, written branch-free so that the compiler vectorises them
-// (pair_loops.cpp is compiled with -O3 and reassociation allowed; see CMakeLists.txt).
+// candidate neighbours, written branch-free so that they vectorise: explicit AVX-512 for the force
+// loop where the build targets it, `omp simd` otherwise (pair_loops.cpp is compiled with -O3 and
+// reassociation allowed; see CMakeLists.txt).
 #include <cstddef>
 #include <cstdint>
 
@@ -18,7 +19,7 @@ struct KernelSums {
 KernelSums density_sums(KernelType k, const double* r2, const double* m, std::size_t n, double H);
 
 // The per-particle state the force loop reads of a neighbour, one cache line per particle (tree
-// order): the pair loop gathers all of a candidate's fields from one line.
+// order): the pair loop loads all of a candidate's fields from one line.
 struct alignas(64) ForceState {
   double H, vx, vy, vz, pr, c, rho, fb;
 };

@@ -25,9 +25,6 @@ class Scratch {
     return static_cast<T*>(buf_.get());
   }
 
-  /// Bytes held.
-  std::size_t capacity() const { return cap_; }
-
  private:
   static constexpr std::size_t kAlign = 64;
   struct Free {

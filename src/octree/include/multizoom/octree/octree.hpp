@@ -23,9 +23,9 @@ struct Octree {
   std::vector<double> cx, cy, cz, mass;  // centre of mass, total mass
   std::vector<double> gx, gy, gz, half;  // geometric cell centre, half side
   std::vector<double> delta;             // |centre of mass - cell centre|
-  std::vector<std::array<double, 6>>
-      quad;                    // traceless Q = sum m (3 s s - s^2 I): xx xy xz yy yz zz
-  std::vector<double> trace2;  // sum m s^2 about the centre of mass
+  // traceless Q = sum m (3 s s - s^2 I): xx xy xz yy yz zz
+  std::vector<std::array<double, 6>> quad;
+  std::vector<double> trace2;               // sum m s^2 about the centre of mass
   std::vector<std::array<float, 6>> quadf;  // quad in single precision, for the interaction lists
   std::vector<std::int32_t> first_child;    // -1 for a leaf
   std::vector<std::uint8_t> n_child;
