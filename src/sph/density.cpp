@@ -13,6 +13,12 @@ namespace multizoom::sph {
 
 namespace {
 
+// Each target's density pair list first reaches kTargetReach times its starting H (where it has
+// one): H rarely grows by more than 2 % in a step, and the shorter list (about 50 entries at 48
+// neighbours instead of 70 at the group's radius) makes each Newton step cheaper. Measured at
+// 1e6 particles, 48 neighbours, one thread, interleaved: 1.01-1.02 -5 % per step, 1.03-1.06 less.
+constexpr double kTargetReach = 1.02;
+
 // Kernel-weighted neighbour number and its derivative with respect to H, and the density, for a
 // point at (x, y, z) with support H.
 struct Sums {
@@ -148,16 +154,18 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
   for (int a = 0; a < 3; ++a)
     if (per.box[a] > 0) hmax = std::min(hmax, 0.5 * per.box[a] * (1 - 1e-12));
 
-  // Groups of targets share one candidate list of radius R = 1.08 max H_start; a target whose
-  // iteration needs H > R (rare: a large change of H, or a cold start) is redone with per-target
-  // tree queries, as is every target of a group whose list cannot use one image per leaf.
+  // Groups of targets share one candidate list of radius R = 1.08 max H_start. Each target
+  // iterates on its pair list within kTargetReach H_start (R on a cold start); one whose H grows
+  // past it is redone on the list within R; one that needs H > R (rare: a large change of H, or a
+  // cold start) is redone with per-target tree queries, as is every target of a group whose list
+  // cannot use one image per leaf.
   const std::vector<TargetRange> groups = target_groups(t, kGroupSize);
   const std::vector<WalkCell> cells = walk_cells(t);
   const std::ptrdiff_t ng = static_cast<std::ptrdiff_t>(groups.size());
   int max_it = 0;
-  std::size_t bad = 0, slow = 0;
+  std::size_t bad = 0, slow = 0, widened = 0;
   double count_sum = 0;
-#pragma omp parallel reduction(max : max_it) reduction(+ : bad, count_sum, slow)
+#pragma omp parallel reduction(max : max_it) reduction(+ : bad, count_sum, slow, widened)
   {
     std::vector<std::uint32_t> stack;
     Candidates cand;
@@ -177,6 +185,9 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
       const GroupBox box = group_box(t, grp);
       const bool fast = gather(
           t, cells, per, box, [R](const WalkCell&) { return R; }, stack, cand);
+      sel.resize(cand.n + kSelectPad);
+      lr2.resize(cand.n + kPairPad);
+      lm.resize(cand.n + kPairPad);
       for (std::uint32_t j = grp.begin; j < grp.end; ++j) {
         if (gt.is_ghost(t.index[j])) continue;
         const std::size_t i = gas[t.index[j]];
@@ -186,26 +197,37 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
         int it = 0;
         if (fast) {
           const double xa = t.x[j] - box.c[0], ya = t.y[j] - box.c[1], za = t.z[j] - box.c[2];
-          sel.resize(cand.n + kSelectPad);
-          // A superset of the candidates within R (single precision); the sums test r < H exactly.
-          const std::size_t ns =
-              select_within(cand.fx.data(), cand.fy.data(), cand.fz.data(), nullptr, cand.n,
-                            static_cast<float>(xa), static_cast<float>(ya), static_cast<float>(za),
-                            0.0f, static_cast<float>(R), sel.data());
-          // Padded with never-interacting entries to whole vectors (pair_loops.hpp).
-          lr2.resize(ns + kPairPad);
-          lm.resize(ns + kPairPad);
-          const std::size_t np =
-              pair_list(cand.x.data(), cand.y.data(), cand.z.data(), cand.m.data(), sel.data(), ns,
-                        xa, ya, za, lr2.data(), lm.data());
-          auto listed = [&](double h) {
-            if (h > R) {
-              abort = true;
-              return Sums{};
-            }
-            return to_sums(density_sums(prm.kernel, lr2.data(), lm.data(), np, h), prm.kernel, h);
+          // The pair list within radius `reach` (<= R) of this target, and the iteration on it.
+          auto solve_within = [&](double reach) {
+            // A superset of the candidates within reach (single precision); the sums test r < H
+            // exactly.
+            const std::size_t ns =
+                select_within(cand.fx.data(), cand.fy.data(), cand.fz.data(), nullptr, cand.n,
+                              static_cast<float>(xa), static_cast<float>(ya),
+                              static_cast<float>(za), 0.0f, static_cast<float>(reach), sel.data());
+            // Padded with never-interacting entries to whole vectors (pair_loops.hpp).
+            const std::size_t np =
+                pair_list(cand.x.data(), cand.y.data(), cand.z.data(), cand.m.data(), sel.data(),
+                          ns, xa, ya, za, lr2.data(), lm.data());
+            auto listed = [&](double h) {
+              if (h > reach) {
+                abort = true;
+                return Sums{};
+              }
+              return to_sums(density_sums(prm.kernel, lr2.data(), lm.data(), np, h), prm.kernel, h);
+            };
+            H = start_h(i);
+            abort = false;
+            return solve_h(H, hmax, prm, listed, s, ok, abort);
           };
-          it = solve_h(H, hmax, prm, listed, s, ok, abort);
+          // First the target's own reach (most smoothing lengths change little from one step to
+          // the next), then the group's, where H grew past it.
+          const double own = p.hsml[i] > 0 ? std::min(kTargetReach * H, R) : R;
+          it = solve_within(own);
+          if (abort && own < R) {
+            ++widened;
+            it = solve_within(R);
+          }
         }
         if (!fast || abort) {
           ++slow;
@@ -229,6 +251,7 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
     }
   }
   st.per_target_queries = slow;
+  st.widened_lists = widened;
   st.max_iterations_used = max_it;
   st.not_converged = bad;
   st.mean_neighbours = count_sum / static_cast<double>(gas.size());

@@ -155,3 +155,28 @@ TEST(SphDensity, AlwaysTerminates) {
   EXPECT_EQ(st.not_converged, p.size());
   EXPECT_LE(st.max_iterations_used, 21);
 }
+
+TEST(SphDensity, SmoothingLengthsThatGrowPastTheirOwnListsMatchBruteForce) {
+  // Each target first iterates on its pair list within 1.02 times its starting H. Starting from
+  // converged H scaled by 0.85-1.05 (so many must grow past their own lists, some past the group's
+  // radius too), the loop must still meet the neighbour-number tolerance and give the brute-force
+  // density at the H it found (to rounding, 1e-12), and report the redone lists.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  mz::Particles p = lattice(12, 12, 12, {1, 1, 1}, 1.0);
+  for (std::size_t i = 0; i < p.size(); ++i) p.y[i] = std::fmod(p.y[i] + 0.03 * u(rng), 1.0);
+  const mz::Periodicity per{{1, 1, 1}};
+  sph::DensityParams prm;
+  prm.neighbours = 40;
+  sph::compute_density(p, per, prm);
+  for (double& h : p.hsml) h *= 0.85 + 0.2 * u(rng);
+  const auto st = sph::compute_density(p, per, prm);
+  EXPECT_EQ(st.not_converged, 0u);
+  EXPECT_GT(st.widened_lists, p.size() / 4);
+  for (std::size_t i = 0; i < p.size(); i += 23) {
+    const double n = brute_n(p, per, prm.kernel, i, p.hsml[i]);
+    EXPECT_NEAR(n / prm.neighbours, 1.0, prm.tolerance * 1.0001);
+    const double rho = sph::brute_density(p, per, prm.kernel, i, p.hsml[i]);
+    EXPECT_NEAR(p.rho[i], rho, 1e-12 * rho);
+  }
+}

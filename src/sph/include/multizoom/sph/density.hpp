@@ -24,10 +24,12 @@ struct DensityParams {
 
 /// What the density loop did.
 struct DensityStats {
-  int max_iterations_used = 0;    ///< most iterations any particle needed
-  std::size_t not_converged = 0;  ///< particles left at max_iterations (H of the last bracket)
-  double mean_neighbours = 0;     ///< mean number of neighbours inside H (unweighted count)
+  int max_iterations_used = 0;         ///< most iterations any particle needed
+  std::size_t not_converged = 0;       ///< particles left at max_iterations (H of the last bracket)
+  double mean_neighbours = 0;          ///< mean number of neighbours inside H (unweighted count)
   std::size_t per_target_queries = 0;  ///< targets iterated by tree queries, not a group list
+  std::size_t widened_lists = 0;  ///< targets whose H outgrew their own pair list (redone on the
+                                  ///< group's)
 };
 
 /// SPH estimates of the velocity divergence and the magnitude of the curl of every particle
