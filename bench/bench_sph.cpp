@@ -26,7 +26,9 @@
 // Counters: items_per_second (particle updates per wall second), per_core (the same per thread),
 // ngb_in_H (mean neighbours inside H, self included), and for the neighbour search cand/part (the
 // particles of every leaf the walk opens), leaves/part and nodes/part (cells tested); for the step,
-// drift_s, density_s, forces_s, kick_s (seconds per step) and iters_max (most H iterations).
+// drift_s, density_s, forces_s, kick_s (seconds per step), iters_max and iters_mean (most and mean
+// H iterations per particle) and redone (fraction of particles whose H outgrew their own pair
+// list).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -199,15 +201,20 @@ void BM_SphStep(benchmark::State& state, std::size_t n, double ngb, int threads)
   sph::HydroWorkspace ws;
   sph::DensityStats st;
   int iters_max = 0;
+  double iters = 0, widened = 0;
   for (auto _ : state) {
     st = bench::full_step(p, per, prm, dt, timers, ws);
     iters_max = std::max(iters_max, st.max_iterations_used);
+    iters += st.mean_iterations;
+    widened += static_cast<double>(st.widened_lists + st.per_target_queries);
   }
   rates(state, static_cast<double>(p.size()), threads);
   const double it = static_cast<double>(state.iterations());
   for (const auto& [phase, s] : timers.phases()) state.counters[phase + "_s"] = s / it;
   state.counters["ngb_in_H"] = st.mean_neighbours;
   state.counters["iters_max"] = iters_max;
+  state.counters["iters_mean"] = iters / it;
+  state.counters["redone"] = widened / (it * static_cast<double>(p.size()));
 }
 
 std::vector<std::size_t> sizes() {

@@ -164,8 +164,8 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
   const std::ptrdiff_t ng = static_cast<std::ptrdiff_t>(groups.size());
   int max_it = 0;
   std::size_t bad = 0, slow = 0, widened = 0;
-  double count_sum = 0;
-#pragma omp parallel reduction(max : max_it) reduction(+ : bad, count_sum, slow, widened)
+  double count_sum = 0, it_sum = 0;
+#pragma omp parallel reduction(max : max_it) reduction(+ : bad, count_sum, it_sum, slow, widened)
   {
     std::vector<std::uint32_t> stack;
     Candidates cand;
@@ -240,6 +240,7 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
         }
         if (!ok) ++bad;
         max_it = std::max(max_it, it);
+        it_sum += it;
         p.hsml[i] = H;
         p.rho[i] = s.rho;
         count_sum += static_cast<double>(s.count);
@@ -255,6 +256,7 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
   st.max_iterations_used = max_it;
   st.not_converged = bad;
   st.mean_neighbours = count_sum / static_cast<double>(gas.size());
+  st.mean_iterations = it_sum / static_cast<double>(gas.size());
   return st;
 }
 

@@ -114,9 +114,29 @@ inline T dw_of(T q) {
 template <KernelType K>
 KernelSums density_sums_k(const double* r2, const double* m, std::size_t n, double H) {
   const double invH = 1.0 / H, H2 = H * H;
+  std::size_t j0 = 0;
+#if defined(__AVX512F__)
+  // Eight entries at a time with the sums in registers (GCC's `omp simd` version below kept its
+  // masked reduction vectors on the stack: a third of the loop's time went to reloading them).
+  const V8 zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0);
+  V8 vw = zero, vdw = zero, vmw = zero, vcnt = zero;
+  for (; j0 + 8 <= n; j0 += 8) {
+    const V8 d2 = _mm512_loadu_pd(r2 + j0);
+    const __mmask8 in = lt(d2, splat<V8>(H2));
+    const V8 q = vmin(vsqrt(d2) * invH, one);
+    const V8 w = w_of<K>(q), dw = dw_of<K>(q);
+    vw = _mm512_mask_add_pd(vw, in, vw, w);
+    vdw = _mm512_mask_sub_pd(vdw, in, vdw, dw * q);
+    vmw = _mm512_mask3_fmadd_pd(w, _mm512_loadu_pd(m + j0), vmw, in);
+    vcnt = _mm512_mask_add_pd(vcnt, in, vcnt, one);
+  }
+  double sw = hsum(vw), sdw = hsum(vdw), smw = hsum(vmw), cnt = hsum(vcnt);
+#else
   double sw = 0, sdw = 0, smw = 0, cnt = 0;
+#endif
+  // The remainder (or the whole list without AVX-512).
 #pragma omp simd reduction(+ : sw, sdw, smw, cnt)
-  for (std::size_t j = 0; j < n; ++j) {
+  for (std::size_t j = j0; j < n; ++j) {
     const bool in = r2[j] < H2;
     const double q = std::min(std::sqrt(r2[j]) * invH, 1.0);
     const double w = w_of<K>(q), dw = dw_of<K>(q);

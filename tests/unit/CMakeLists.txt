@@ -20,6 +20,8 @@ multizoom_unit_test(test_sph_density multizoom_sph)
 multizoom_unit_test(test_sph_forces multizoom_sph)
 multizoom_unit_test(test_sph_ghosts multizoom_sph)
 multizoom_unit_test(test_sph_comoving multizoom_sph)
+multizoom_unit_test(test_sph_pair_loops multizoom_sph)
+target_include_directories(test_sph_pair_loops PRIVATE ${PROJECT_SOURCE_DIR}/src/sph)  # private
 multizoom_unit_test(test_octree multizoom_octree)
 
 # test_io writes broken files and reads GADGET-4's own files independently with the HDF5 C API.

@@ -25,6 +25,7 @@ struct DensityParams {
 /// What the density loop did.
 struct DensityStats {
   int max_iterations_used = 0;         ///< most iterations any particle needed
+  double mean_iterations = 0;          ///< iterations per particle (kernel sums evaluated)
   std::size_t not_converged = 0;       ///< particles left at max_iterations (H of the last bracket)
   double mean_neighbours = 0;          ///< mean number of neighbours inside H (unweighted count)
   std::size_t per_target_queries = 0;  ///< targets iterated by tree queries, not a group list
