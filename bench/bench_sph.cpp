@@ -18,11 +18,14 @@
 //  - BM_SphDensity/N/ngb/threads: compute_density with H on entry already converged for these
 //    positions (its tree build, one walk with the kernel sums per particle, the tolerance test);
 //  - BM_SphForces/N/ngb/threads: the force loop as the run calls it (a gas-tree build, the walk to
-//    r < (H_i + H_j) / 2, pressure, viscosity, du/dt; its work storage kept across evaluations);
+//    r < (H_i + H_j) / 2, pressure, viscosity, du/dt; its work storage kept across evaluations,
+//    after one untimed evaluation that grows it);
 //  - BM_SphStep/N/ngb/threads: a full step with every particle active, as the run's hydro step
 //    does it (drift, one gas tree, the density loop from the previous H, the force loop on the same
 //    tree, kick of v and u; dt = 0.1 H_min / c), the particles evolving from one iteration to the
-//    next; counters tree_s, density_s, forces_s, drift_s, kick_s per step.
+//    next, after one untimed step that grows the workspace (a run's steady state: without it, a
+//    one-iteration measurement at 1e6 includes page-faulting 64 MB of work storage); counters
+//    tree_s, density_s, forces_s, drift_s, kick_s per step.
 // Counters: items_per_second (particle updates per wall second), per_core (the same per thread),
 // ngb_in_H (mean neighbours inside H, self included), and for the neighbour search cand/part (the
 // particles of every leaf the walk opens), leaves/part and nodes/part (cells tested); for the step,
@@ -182,10 +185,14 @@ void BM_SphForces(benchmark::State& state, std::size_t n, double ngb, int thread
   const Particles none;
   sph::GasTree gt;             // rebuilt in place,
   multizoom::Scratch scratch;  // and kept across evaluations, as the run's HydroWorkspace
-  for (auto _ : state) {
+  auto evaluate = [&] {
     gt.build(p, none, bench::unit_box());
     sph::forces_on_tree(gt, p, none, bench::unit_box(), prm.forces, nullptr, p.hax, p.hay, p.haz,
                         p.dudt, scratch);
+  };
+  evaluate();  // untimed: the work storage grown (and page-faulted) once, as in a running run
+  for (auto _ : state) {
+    evaluate();
     benchmark::DoNotOptimize(p.hax.data());
   }
   rates(state, static_cast<double>(p.size()), threads);
@@ -202,6 +209,11 @@ void BM_SphStep(benchmark::State& state, std::size_t n, double ngb, int threads)
   sph::DensityStats st;
   int iters_max = 0;
   double iters = 0, widened = 0;
+  // One untimed step first: the workspace grown (and page-faulted) once, as in a running run.
+  {
+    multizoom::PhaseTimers warm;
+    bench::full_step(p, per, prm, dt, warm, ws);
+  }
   for (auto _ : state) {
     st = bench::full_step(p, per, prm, dt, timers, ws);
     iters_max = std::max(iters_max, st.max_iterations_used);
