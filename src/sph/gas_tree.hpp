@@ -15,9 +15,12 @@
 
 namespace multizoom::sph {
 
-// Leaf size of the gas tree (32: fewer cells to test per group walk than 16, measured in
-// bench/README.md).
-inline constexpr int kGasLeafSize = 32;
+// Leaf size of the gas tree. 48: a cell holding a little more than a target group (32) stays one
+// leaf instead of splitting into eight of a few members each, which each group walk would test
+// and open one by one. Measured at 1e6 particles, 48 neighbours, one thread (bench/README.md):
+// 32 -> 48 cut the step by 10 % on a jittered lattice and 24 % on a Poisson set; 64 is within the
+// noise of 48; 16 and 24 are slower than 32.
+inline constexpr int kGasLeafSize = 48;
 
 struct GasTree {
   std::vector<std::size_t> gas;  // indices of the gas particles in p (members 0..n_gas-1)
