@@ -167,6 +167,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
     Candidates cand;
     std::vector<float> bHf;  // candidates' H for the selection
     std::vector<std::uint32_t> sel;
+    std::vector<PosMass> pm;  // the candidates' positions and masses, one record each
 #pragma omp for schedule(dynamic, kGroupChunk)
     for (std::ptrdiff_t g = 0; g < ng; ++g) {
       const auto grp = groups[static_cast<std::size_t>(g)];
@@ -188,6 +189,8 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
         cand.x[nc] = cand.y[nc] = cand.z[nc] = kSentinelDistance;
         cand.m[nc] = 0.0;
         cand.idx[nc] = static_cast<std::uint32_t>(n);
+        if (pm.size() < nc + 1) pm.resize(2 * (nc + 1));
+        for (std::size_t k = 0; k <= nc; ++k) pm[k] = {cand.x[k], cand.y[k], cand.z[k], cand.m[k]};
         bHf[nc] = 0.0f;
         sel.resize(nc + kSelectPad);
       }
@@ -203,8 +206,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
                             static_cast<float>(ta.x), static_cast<float>(ta.y),
                             static_cast<float>(ta.z), static_cast<float>(ta.s.H), 0.0f, sel.data());
           const std::size_t np = pad_selection(sel.data(), ns, static_cast<std::uint32_t>(nc));
-          const ForceCandidates list{
-              cand.x.data(), cand.y.data(), cand.z.data(), cand.m.data(), cand.idx.data(), S, np};
+          const ForceCandidates list{pm.data(), cand.idx.data(), S, np};
           fs = force_sums(prm, ta, list, sel.data());
         } else {
           fs = walk_one(a, stack);

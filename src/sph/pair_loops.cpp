@@ -210,20 +210,25 @@ ForceSums force_sums_k(const ForceParams& prm, const ForceTarget& ta, const Forc
       prm.comoving.hubble_a2, prm.comoving.fac_mu, prm.energy == EnergyEquation::Asymmetric};
   const ForceTarget a = ta;
 #if defined(__AVX512F__)
-  // Eight pairs at a time (b.n is a multiple of kPairPad = 8): the candidates' list entries by
-  // gathers, their states as eight cache-line loads transposed into fields (cheaper than eight
-  // gathers). Masked forms, as above.
+  // Eight pairs at a time (b.n is a multiple of kPairPad = 8): the candidates' positions and
+  // masses as eight 32-byte loads and their states as eight cache-line loads, each transposed
+  // into fields (cheaper than gathers: four gathers of the positions and masses took 30 % of the
+  // loop). Masked forms, as above.
   const V8 zero = _mm512_setzero_pd();
   V8 ax = zero, ay = zero, az = zero, du = zero, vsig = _mm512_set1_pd(a.s.c);
-  auto g32 = [&](__m256i j, const double* base) {
-    return _mm512_mask_i32gather_pd(zero, 0xff, j, base, 8);
-  };
   auto lo = [](V8 x, V8 y) { return _mm512_mask_unpacklo_pd(x, 0xff, x, y); };
   auto hi = [](V8 x, V8 y) { return _mm512_mask_unpackhi_pd(x, 0xff, x, y); };
   auto even = [](V8 x, V8 y) { return _mm512_mask_shuffle_f64x2(x, 0xff, x, y, 0x88); };
   auto odd = [](V8 x, V8 y) { return _mm512_mask_shuffle_f64x2(x, 0xff, x, y, 0xdd); };
   for (std::size_t i = 0; i < b.n; i += 8) {
-    const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(sel + i));
+    // Positions and masses: records l and l + 2 in the halves of one vector, so that the two
+    // shuffle levels give the lanes in order.
+    auto two = [&](int l) {
+      const V8 low = _mm512_maskz_insertf64x4(0xff, zero, _mm256_load_pd(&b.pm[sel[i + l]].x), 0);
+      return _mm512_mask_insertf64x4(low, 0xff, low, _mm256_load_pd(&b.pm[sel[i + l + 2]].x), 1);
+    };
+    const V8 p0 = two(0), p1 = two(1), p2 = two(4), p3 = two(5);
+    const V8 q0 = lo(p0, p1), q1 = hi(p0, p1), q2 = lo(p2, p3), q3 = hi(p2, p3);
     V8 r[8];
     for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(&b.s[b.idx[sel[i + l]]].H);
     // r[l] holds candidate l's fields 0..7; t, u: the two shuffle levels of the transposition.
@@ -231,7 +236,7 @@ ForceSums force_sums_k(const ForceParams& prm, const ForceTarget& ta, const Forc
     const V8 t4 = lo(r[4], r[5]), t5 = hi(r[4], r[5]), t6 = lo(r[6], r[7]), t7 = hi(r[6], r[7]);
     const V8 u0 = even(t0, t2), u1 = even(t1, t3), u2 = odd(t0, t2), u3 = odd(t1, t3);
     const V8 u4 = even(t4, t6), u5 = even(t5, t7), u6 = odd(t4, t6), u7 = odd(t5, t7);
-    pair_terms<K, Co, V8>(a, k, g32(j, b.x), g32(j, b.y), g32(j, b.z), g32(j, b.m), even(u0, u4),
+    pair_terms<K, Co, V8>(a, k, even(q0, q2), even(q1, q3), odd(q0, q2), odd(q1, q3), even(u0, u4),
                           even(u1, u5), even(u2, u6), even(u3, u7), odd(u0, u4), odd(u1, u5),
                           odd(u2, u6), odd(u3, u7), ax, ay, az, du, vsig);
   }
@@ -242,8 +247,8 @@ ForceSums force_sums_k(const ForceParams& prm, const ForceTarget& ta, const Forc
   for (std::size_t i = 0; i < b.n; ++i) {
     const std::size_t j = sel[i];
     const ForceState& s = b.s[b.idx[j]];
-    pair_terms<K, Co, double>(a, k, b.x[j], b.y[j], b.z[j], b.m[j], s.H, s.vx, s.vy, s.vz, s.pr,
-                              s.c, s.rho, s.fb, ax, ay, az, du, vsig);
+    pair_terms<K, Co, double>(a, k, b.pm[j].x, b.pm[j].y, b.pm[j].z, b.pm[j].m, s.H, s.vx, s.vy,
+                              s.vz, s.pr, s.c, s.rho, s.fb, ax, ay, az, du, vsig);
   }
   return {ax, ay, az, du, vsig};
 #endif

@@ -24,10 +24,16 @@ struct alignas(64) ForceState {
   double H, vx, vy, vz, pr, c, rho, fb;
 };
 
-// The candidates of a force group: positions relative to the group centre and masses by candidate
-// (the gather's list), and each candidate's ForceState, s[idx[k]].
+// A candidate's position relative to the group centre and its mass, one 32-byte record (the pair
+// loop loads eight whole and transposes them, as it does the states).
+struct alignas(32) PosMass {
+  double x, y, z, m;
+};
+
+// The candidates of a force group: positions and masses by candidate (the gather's list), and each
+// candidate's ForceState, s[idx[k]].
 struct ForceCandidates {
-  const double *x, *y, *z, *m;
+  const PosMass* pm;
   const std::uint32_t* idx;
   const ForceState* s;
   std::size_t n;  // length of the selection
