@@ -171,6 +171,7 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
     Candidates cand;
     std::vector<double> lr2, lm;
     std::vector<std::uint32_t> sel;
+    std::vector<PosMass> pm;  // the candidates' positions and masses, one record each
 #pragma omp for schedule(dynamic, kGroupChunk)
     for (std::ptrdiff_t g = 0; g < ng; ++g) {
       const auto grp = groups[static_cast<std::size_t>(g)];
@@ -186,6 +187,8 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
       const bool fast = gather(
           t, cells, per, box, [R](const WalkCell&) { return R; }, stack, cand);
       sel.resize(cand.n + kSelectPad);
+      if (pm.size() < cand.n) pm.resize(2 * cand.n);
+      pack_positions(cand.x.data(), cand.y.data(), cand.z.data(), cand.m.data(), cand.n, pm.data());
       lr2.resize(cand.n + kPairPad);
       lm.resize(cand.n + kPairPad);
       for (std::uint32_t j = grp.begin; j < grp.end; ++j) {
@@ -207,8 +210,7 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
                               static_cast<float>(za), 0.0f, static_cast<float>(reach), sel.data());
             // Padded with never-interacting entries to whole vectors (pair_loops.hpp).
             const std::size_t np =
-                pair_list(cand.x.data(), cand.y.data(), cand.z.data(), cand.m.data(), sel.data(),
-                          ns, xa, ya, za, lr2.data(), lm.data());
+                pair_list(pm.data(), sel.data(), ns, xa, ya, za, lr2.data(), lm.data());
             auto listed = [&](double h) {
               if (h > reach) {
                 abort = true;

@@ -190,7 +190,8 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
         cand.m[nc] = 0.0;
         cand.idx[nc] = static_cast<std::uint32_t>(n);
         if (pm.size() < nc + 1) pm.resize(2 * (nc + 1));
-        for (std::size_t k = 0; k <= nc; ++k) pm[k] = {cand.x[k], cand.y[k], cand.z[k], cand.m[k]};
+        pack_positions(cand.x.data(), cand.y.data(), cand.z.data(), cand.m.data(), nc + 1,
+                       pm.data());
         bHf[nc] = 0.0f;
         sel.resize(nc + kSelectPad);
       }

@@ -289,32 +289,40 @@ ForceSums force_sums(const ForceParams& prm, const ForceTarget& a, const ForceCa
   return {};
 }
 
-std::size_t pair_list(const double* x, const double* y, const double* z, const double* mass,
-                      const std::uint32_t* sel, std::size_t n, double xa, double ya, double za,
-                      double* r2, double* m) {
+std::size_t pair_list(const PosMass* pm, std::uint32_t* sel, std::size_t n, double xa, double ya,
+                      double za, double* r2, double* m) {
   const std::size_t np = (n + kPairPad - 1) / kPairPad * kPairPad;
+  if (n == 0) return 0;
   std::size_t k = 0;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
-  // Eight entries at a time by gathers; the last, partial vector with masked gathers and stores.
-  const __m512d zero = _mm512_setzero_pd(), vxa = _mm512_set1_pd(xa), vya = _mm512_set1_pd(ya),
-                vza = _mm512_set1_pd(za), far = _mm512_set1_pd(kSentinelR2);
-  for (; k < n; k += 8) {
-    const std::size_t left = n - k;
+  // Eight entries at a time: eight records loaded and transposed as in the force loop (cheaper
+  // than four gathers), the tail past n read from record 0 and replaced by sentinels.
+  for (std::size_t i = n; i < np; ++i) sel[i] = 0;
+  const V8 zero = _mm512_setzero_pd(), far = _mm512_set1_pd(kSentinelR2);
+  auto lo = [](V8 x, V8 y) { return _mm512_mask_unpacklo_pd(x, 0xff, x, y); };
+  auto hi = [](V8 x, V8 y) { return _mm512_mask_unpackhi_pd(x, 0xff, x, y); };
+  auto even = [](V8 x, V8 y) { return _mm512_mask_shuffle_f64x2(x, 0xff, x, y, 0x88); };
+  auto odd = [](V8 x, V8 y) { return _mm512_mask_shuffle_f64x2(x, 0xff, x, y, 0xdd); };
+  for (; k < np; k += 8) {
+    auto two = [&](std::size_t l) {
+      const V8 low = _mm512_maskz_insertf64x4(0xff, zero, _mm256_load_pd(&pm[sel[k + l]].x), 0);
+      return _mm512_mask_insertf64x4(low, 0xff, low, _mm256_load_pd(&pm[sel[k + l + 2]].x), 1);
+    };
+    const V8 p0 = two(0), p1 = two(1), p2 = two(4), p3 = two(5);
+    const V8 q0 = lo(p0, p1), q1 = hi(p0, p1), q2 = lo(p2, p3), q3 = hi(p2, p3);
+    const V8 dx = even(q0, q2) - xa, dy = even(q1, q3) - ya, dz = odd(q0, q2) - za;
+    const std::size_t left = n - std::min(n, k);
     const __mmask8 live =
         left >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << left) - 1u);
-    const __m256i j = _mm256_maskz_loadu_epi32(live, sel + k);
-    const __m512d dx = _mm512_mask_i32gather_pd(zero, live, j, x, 8) - vxa;
-    const __m512d dy = _mm512_mask_i32gather_pd(zero, live, j, y, 8) - vya;
-    const __m512d dz = _mm512_mask_i32gather_pd(zero, live, j, z, 8) - vza;
     _mm512_storeu_pd(r2 + k, _mm512_mask_blend_pd(live, far, dx * dx + dy * dy + dz * dz));
-    _mm512_storeu_pd(m + k, _mm512_mask_i32gather_pd(zero, live, j, mass, 8));
+    _mm512_storeu_pd(m + k, _mm512_maskz_mov_pd(live, odd(q1, q3)));
   }
 #else
   for (; k < n; ++k) {
-    const std::uint32_t c = sel[k];
-    const double dx = x[c] - xa, dy = y[c] - ya, dz = z[c] - za;
+    const PosMass& c = pm[sel[k]];
+    const double dx = c.x - xa, dy = c.y - ya, dz = c.z - za;
     r2[k] = dx * dx + dy * dy + dz * dz;
-    m[k] = mass[c];
+    m[k] = c.m;
   }
   for (; k < np; ++k) {
     r2[k] = kSentinelR2;

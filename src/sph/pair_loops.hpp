@@ -76,10 +76,16 @@ inline std::size_t pad_selection(std::uint32_t* sel, std::size_t n, std::uint32_
 
 // The density loop's pair list of a target at (xa, ya, za): r2[k] = |x_sel[k] - xa|^2 and
 // m[k] = m_sel[k] for k < n, then sentinel entries (r2 = kSentinelR2, m = 0) up to the returned
-// length, the next multiple of kPairPad (r2 and m must hold n + kPairPad - 1 entries).
-std::size_t pair_list(const double* x, const double* y, const double* z, const double* mass,
-                      const std::uint32_t* sel, std::size_t n, double xa, double ya, double za,
-                      double* r2, double* m);
+// length, the next multiple of kPairPad (r2 and m must hold n + kPairPad - 1 entries). sel must
+// hold n + kPairPad - 1 entries: its tail is padded with index 0 (pm must then hold one record).
+std::size_t pair_list(const PosMass* pm, std::uint32_t* sel, std::size_t n, double xa, double ya,
+                      double za, double* r2, double* m);
+
+// pm[k] = {x[k], y[k], z[k], m[k]} for k < n.
+inline void pack_positions(const double* x, const double* y, const double* z, const double* m,
+                           std::size_t n, PosMass* pm) {
+  for (std::size_t k = 0; k < n; ++k) pm[k] = {x[k], y[k], z[k], m[k]};
+}
 
 // Entries past the count that select_within may write (whole-vector stores).
 inline constexpr std::size_t kSelectPad = 16;

@@ -3,6 +3,7 @@
 // are not whole vectors, sentinel padding.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -80,12 +81,15 @@ TEST(SphPairLoops, PairListAndSelectionMatchTheirDefinitions) {
     }
     EXPECT_EQ(k, ns);
     std::vector<double> r2(ns + sph::kPairPad), lm(ns + sph::kPairPad);
-    const std::size_t np = sph::pair_list(x.data(), y.data(), z.data(), m.data(), sel.data(), ns,
-                                          xa, ya, za, r2.data(), lm.data());
+    std::vector<sph::PosMass> pm(std::max<std::size_t>(n, 1));
+    sph::pack_positions(x.data(), y.data(), z.data(), m.data(), n, pm.data());
+    const std::vector<std::uint32_t> selected(sel.begin(), sel.begin() + ns);
+    const std::size_t np =
+        sph::pair_list(pm.data(), sel.data(), ns, xa, ya, za, r2.data(), lm.data());
     EXPECT_EQ(np % sph::kPairPad, 0u);
     EXPECT_LT(np, ns + sph::kPairPad);
     for (std::size_t i = 0; i < ns; ++i) {
-      const std::uint32_t j = sel[i];
+      const std::uint32_t j = selected[i];
       const double d2 =
           (x[j] - xa) * (x[j] - xa) + (y[j] - ya) * (y[j] - ya) + (z[j] - za) * (z[j] - za);
       EXPECT_NEAR(r2[i], d2, 1e-15 * d2 + 1e-300);
