@@ -102,8 +102,8 @@ for n in Ns:
               f"{tree[0] if tree else float('nan'):.4f} | "
               f"{b['density_s'] / nb[0]:.2f} | {b['forces_s'] / nb[0]:.2f} | {wrap} |")
 print()
-print("Neighbour search (48 neighbours, 1 thread) against the leaf size of the tree (32: the SPH "
-      "loops' choice):")
+print("Per-particle neighbour search (48 neighbours, 1 thread) against the leaf size of the tree "
+      "(the SPH loops' grouped walks use leaves of 48):")
 print("| N | leaf size | wall (s) | CPU (s) | us per particle (CPU) | cells tested | candidates | in H |")
 print("|---:|---:|---:|---:|---:|---:|---:|---:|")
 for n in Ns:

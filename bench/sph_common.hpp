@@ -7,12 +7,17 @@
 // that no two neighbourhoods are alike and the smoothing-length iteration has work to do, as in a
 // glass. Masses 1/n, u = 1 (gamma = 5/3: sound speed c = 1.054), Gaussian velocities of r.m.s.
 // 0.1 per axis (Mach 0.16: about half of the pairs approach, so the viscosity branch is taken).
-// Particles are in Morton order, as the run loop keeps them.
+// Particles are in Morton order, as the run loop keeps them. With SPH_SET=poisson in the
+// environment the positions are uniform random in the box instead (Poisson: clumps and holes, the
+// smoothing lengths spread over a factor of a few), the rest alike.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <numbers>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "gas_tree.hpp"  // src/sph: the tree the run shares between the two loops
@@ -33,7 +38,20 @@ inline multizoom::Periodicity unit_box() {
   return per;
 }
 
+// Whether SPH_SET asks for the Poisson set ("lattice", the default, or "poisson"; anything else
+// exits with status 2).
+inline bool poisson_set() {
+  const char* env = std::getenv("SPH_SET");
+  const std::string v = env ? env : "lattice";
+  if (v != "lattice" && v != "poisson") {
+    std::fprintf(stderr, "SPH_SET: '%s' is not one of lattice, poisson\n", v.c_str());
+    std::exit(2);
+  }
+  return v == "poisson";
+}
+
 inline multizoom::Particles jittered_lattice(std::size_t n_target, std::uint64_t seed = 31415) {
+  const bool poisson = poisson_set();
   const auto n1 = static_cast<std::size_t>(std::lround(std::cbrt(static_cast<double>(n_target))));
   const std::size_t n = n1 * n1 * n1;
   const double dx = 1.0 / static_cast<double>(n1);
@@ -55,7 +73,9 @@ inline multizoom::Particles jittered_lattice(std::size_t n_target, std::uint64_t
         const double c[3] = {static_cast<double>(i), static_cast<double>(j),
                              static_cast<double>(l)};
         double* pos[3] = {&p.x[k], &p.y[k], &p.z[k]};
-        for (int a = 0; a < 3; ++a) *pos[a] = wrap((c[a] + 0.5 + 0.5 * (rng.uniform() - 0.5)) * dx);
+        for (int a = 0; a < 3; ++a)
+          *pos[a] =
+              poisson ? wrap(rng.uniform()) : wrap((c[a] + 0.5 + 0.5 * (rng.uniform() - 0.5)) * dx);
         p.vx[k] = 0.1 * gauss();
         p.vy[k] = 0.1 * gauss();
         p.vz[k] = 0.1 * gauss();
