@@ -80,6 +80,37 @@ inline double hmax(V8 x) {
   _mm512_store_pd(l, x);
   return *std::max_element(l, l + 8);
 }
+// The shuffles of the transpositions: within 128-bit lanes (lo, hi), then of 128-bit lanes (even:
+// lanes 0 and 2 of each operand, odd: lanes 1 and 3).
+inline V8 lo(V8 x, V8 y) {
+  return _mm512_mask_unpacklo_pd(x, 0xff, x, y);
+}
+inline V8 hi(V8 x, V8 y) {
+  return _mm512_mask_unpackhi_pd(x, 0xff, x, y);
+}
+inline V8 even(V8 x, V8 y) {
+  return _mm512_mask_shuffle_f64x2(x, 0xff, x, y, 0x88);
+}
+inline V8 odd(V8 x, V8 y) {
+  return _mm512_mask_shuffle_f64x2(x, 0xff, x, y, 0xdd);
+}
+// The records pm[sel[0..8)] transposed into fields, lane l holding record sel[l]: records l and
+// l + 2 go to the halves of one vector, so that the two shuffle levels give the lanes in order
+// (eight 32-byte loads: cheaper than four gathers).
+inline void load_positions(const PosMass* pm, const std::uint32_t* sel, V8& x, V8& y, V8& z,
+                           V8& m) {
+  const V8 zero = _mm512_setzero_pd();
+  auto two = [&](int l) {
+    const V8 low = _mm512_maskz_insertf64x4(0xff, zero, _mm256_load_pd(&pm[sel[l]].x), 0);
+    return _mm512_mask_insertf64x4(low, 0xff, low, _mm256_load_pd(&pm[sel[l + 2]].x), 1);
+  };
+  const V8 p0 = two(0), p1 = two(1), p2 = two(4), p3 = two(5);
+  const V8 q0 = lo(p0, p1), q1 = hi(p0, p1), q2 = lo(p2, p3), q3 = hi(p2, p3);
+  x = even(q0, q2);
+  y = even(q1, q3);
+  z = odd(q0, q2);
+  m = odd(q1, q3);
+}
 #endif
 
 // Branch-free w(q) and dw/dq for q in [0, 1) (callers mask q >= 1).
@@ -211,24 +242,14 @@ ForceSums force_sums_k(const ForceParams& prm, const ForceTarget& ta, const Forc
   const ForceTarget a = ta;
 #if defined(__AVX512F__)
   // Eight pairs at a time (b.n is a multiple of kPairPad = 8): the candidates' positions and
-  // masses as eight 32-byte loads and their states as eight cache-line loads, each transposed
-  // into fields (cheaper than gathers: four gathers of the positions and masses took 30 % of the
-  // loop). Masked forms, as above.
+  // masses by load_positions, their states as eight cache-line loads transposed into fields
+  // (cheaper than gathers: four gathers of the positions and masses took 30 % of the loop).
+  // Masked forms, as above.
   const V8 zero = _mm512_setzero_pd();
   V8 ax = zero, ay = zero, az = zero, du = zero, vsig = _mm512_set1_pd(a.s.c);
-  auto lo = [](V8 x, V8 y) { return _mm512_mask_unpacklo_pd(x, 0xff, x, y); };
-  auto hi = [](V8 x, V8 y) { return _mm512_mask_unpackhi_pd(x, 0xff, x, y); };
-  auto even = [](V8 x, V8 y) { return _mm512_mask_shuffle_f64x2(x, 0xff, x, y, 0x88); };
-  auto odd = [](V8 x, V8 y) { return _mm512_mask_shuffle_f64x2(x, 0xff, x, y, 0xdd); };
   for (std::size_t i = 0; i < b.n; i += 8) {
-    // Positions and masses: records l and l + 2 in the halves of one vector, so that the two
-    // shuffle levels give the lanes in order.
-    auto two = [&](int l) {
-      const V8 low = _mm512_maskz_insertf64x4(0xff, zero, _mm256_load_pd(&b.pm[sel[i + l]].x), 0);
-      return _mm512_mask_insertf64x4(low, 0xff, low, _mm256_load_pd(&b.pm[sel[i + l + 2]].x), 1);
-    };
-    const V8 p0 = two(0), p1 = two(1), p2 = two(4), p3 = two(5);
-    const V8 q0 = lo(p0, p1), q1 = hi(p0, p1), q2 = lo(p2, p3), q3 = hi(p2, p3);
+    V8 bx, by, bz, bm;
+    load_positions(b.pm, sel + i, bx, by, bz, bm);
     V8 r[8];
     for (int l = 0; l < 8; ++l) r[l] = _mm512_load_pd(&b.s[b.idx[sel[i + l]]].H);
     // r[l] holds candidate l's fields 0..7; t, u: the two shuffle levels of the transposition.
@@ -236,9 +257,9 @@ ForceSums force_sums_k(const ForceParams& prm, const ForceTarget& ta, const Forc
     const V8 t4 = lo(r[4], r[5]), t5 = hi(r[4], r[5]), t6 = lo(r[6], r[7]), t7 = hi(r[6], r[7]);
     const V8 u0 = even(t0, t2), u1 = even(t1, t3), u2 = odd(t0, t2), u3 = odd(t1, t3);
     const V8 u4 = even(t4, t6), u5 = even(t5, t7), u6 = odd(t4, t6), u7 = odd(t5, t7);
-    pair_terms<K, Co, V8>(a, k, even(q0, q2), even(q1, q3), odd(q0, q2), odd(q1, q3), even(u0, u4),
-                          even(u1, u5), even(u2, u6), even(u3, u7), odd(u0, u4), odd(u1, u5),
-                          odd(u2, u6), odd(u3, u7), ax, ay, az, du, vsig);
+    pair_terms<K, Co, V8>(a, k, bx, by, bz, bm, even(u0, u4), even(u1, u5), even(u2, u6),
+                          even(u3, u7), odd(u0, u4), odd(u1, u5), odd(u2, u6), odd(u3, u7), ax, ay,
+                          az, du, vsig);
   }
   return {hsum(ax), hsum(ay), hsum(az), hsum(du), hmax(vsig)};
 #else
@@ -295,27 +316,19 @@ std::size_t pair_list(const PosMass* pm, std::uint32_t* sel, std::size_t n, doub
   if (n == 0) return 0;
   std::size_t k = 0;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
-  // Eight entries at a time: eight records loaded and transposed as in the force loop (cheaper
-  // than four gathers), the tail past n read from record 0 and replaced by sentinels.
+  // Eight entries at a time (load_positions), the tail past n read from record 0 and replaced by
+  // sentinels.
   for (std::size_t i = n; i < np; ++i) sel[i] = 0;
-  const V8 zero = _mm512_setzero_pd(), far = _mm512_set1_pd(kSentinelR2);
-  auto lo = [](V8 x, V8 y) { return _mm512_mask_unpacklo_pd(x, 0xff, x, y); };
-  auto hi = [](V8 x, V8 y) { return _mm512_mask_unpackhi_pd(x, 0xff, x, y); };
-  auto even = [](V8 x, V8 y) { return _mm512_mask_shuffle_f64x2(x, 0xff, x, y, 0x88); };
-  auto odd = [](V8 x, V8 y) { return _mm512_mask_shuffle_f64x2(x, 0xff, x, y, 0xdd); };
+  const V8 far = _mm512_set1_pd(kSentinelR2);
   for (; k < np; k += 8) {
-    auto two = [&](std::size_t l) {
-      const V8 low = _mm512_maskz_insertf64x4(0xff, zero, _mm256_load_pd(&pm[sel[k + l]].x), 0);
-      return _mm512_mask_insertf64x4(low, 0xff, low, _mm256_load_pd(&pm[sel[k + l + 2]].x), 1);
-    };
-    const V8 p0 = two(0), p1 = two(1), p2 = two(4), p3 = two(5);
-    const V8 q0 = lo(p0, p1), q1 = hi(p0, p1), q2 = lo(p2, p3), q3 = hi(p2, p3);
-    const V8 dx = even(q0, q2) - xa, dy = even(q1, q3) - ya, dz = odd(q0, q2) - za;
+    V8 x, y, z, mass;
+    load_positions(pm, sel + k, x, y, z, mass);
+    const V8 dx = x - xa, dy = y - ya, dz = z - za;
     const std::size_t left = n - std::min(n, k);
     const __mmask8 live =
         left >= 8 ? static_cast<__mmask8>(0xff) : static_cast<__mmask8>((1u << left) - 1u);
     _mm512_storeu_pd(r2 + k, _mm512_mask_blend_pd(live, far, dx * dx + dy * dy + dz * dz));
-    _mm512_storeu_pd(m + k, _mm512_maskz_mov_pd(live, odd(q1, q3)));
+    _mm512_storeu_pd(m + k, _mm512_maskz_mov_pd(live, mass));
   }
 #else
   for (; k < n; ++k) {
