@@ -79,8 +79,9 @@ std::vector<double> read_vec3(const std::string& file, const std::string& dset) 
 }
 
 void header() {
-  std::printf("| theta | multipoles | acc. error median | 99th pct | max | pot. error median | "
-              "node int./part. | particle int./part. | time (s) | CPU time (s) | particles/s (CPU) |\n");
+  std::printf(
+      "| theta | multipoles | acc. error median | 99th pct | max | pot. error median | "
+      "node int./part. | particle int./part. | time (s) | CPU time (s) | particles/s (CPU) |\n");
   std::printf("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
 }
 
@@ -110,16 +111,17 @@ int main(int argc, char** argv) {
     omp_set_num_threads(2);
     const gravity::DirectSummation direct(gp);
     gravity::Sources s{p.x.data(), p.y.data(), p.z.data(), p.mass.data(), n};
-    gravity::Targets t{tx.data(), ty.data(), tz.data(), rax.data(), ray.data(), raz.data(),
-                       rpot.data(), sub.size(), false, false};
+    gravity::Targets t{tx.data(),  ty.data(),   tz.data(),  rax.data(), ray.data(),
+                       raz.data(), rpot.data(), sub.size(), false,      false};
     direct.compute(s, t);
     // The targets are sources too: remove the self term -G m / eps of the potential.
     for (std::size_t k = 0; k < sub.size(); ++k) rpot[k] += gp.G * p.mass[sub[k]] / gp.softening;
     omp_set_num_threads(threads);
 
-    std::printf("Hernquist sphere, N = %zu, eps = %g a, reference: direct summation on %zu random "
-                "targets; %d thread(s), best of %d\n\n",
-                n, gp.softening, sub.size(), threads, repeat);
+    std::printf(
+        "Hernquist sphere, N = %zu, eps = %g a, reference: direct summation on %zu random "
+        "targets; %d thread(s), best of %d\n\n",
+        n, gp.softening, sub.size(), threads, repeat);
     header();
     for (bool quad : {true, false}) {
       for (double theta : thetas) {
@@ -135,11 +137,13 @@ int main(int argc, char** argv) {
                        std::sqrt(rax[k] * rax[k] + ray[k] * ray[k] + raz[k] * raz[k]));
           ep.push_back(std::abs(p.pot[i] - rpot[k]) / std::abs(rpot[k]));
         }
-        std::printf("| %.1f | %s | %.3f%% | %.3f%% | %.2f%% | %.4f%% | %.0f | %.0f | %.3f | %.3f | %.3g |\n",
-                    theta, quad ? "quadrupole" : "monopole", 100 * bench::quantile(ea, 0.5),
-                    100 * bench::quantile(ea, 0.99), 100 * bench::quantile(ea, 1.0),
-                    100 * bench::quantile(ep, 0.5), tm.node_int, tm.part_int, tm.best_s,
-                    tm.best_cpu_s, static_cast<double>(n) / tm.best_cpu_s);
+        std::printf(
+            "| %.1f | %s | %.3f%% | %.3f%% | %.2f%% | %.4f%% | %.0f | %.0f | %.3f | %.3f | %.3g "
+            "|\n",
+            theta, quad ? "quadrupole" : "monopole", 100 * bench::quantile(ea, 0.5),
+            100 * bench::quantile(ea, 0.99), 100 * bench::quantile(ea, 1.0),
+            100 * bench::quantile(ep, 0.5), tm.node_int, tm.part_int, tm.best_s, tm.best_cpu_s,
+            static_cast<double>(n) / tm.best_cpu_s);
         std::fflush(stdout);
       }
     }
@@ -161,12 +165,15 @@ int main(int argc, char** argv) {
     gp.softening = 0.0;
     gp.box = periodic ? 1.0 : 0.0;
     gp.ewald_table = env_int("EWALD_TABLE", gp.ewald_table);
-    std::printf("\nlambs30k (%zu particles), %s, eps = 0, reference: %s (all particles); %d "
-                "thread(s), best of %d%s\n\n",
-                p.size(), periodic ? "periodic unit box (Ewald)" : "isolated", dset.c_str(), threads,
-                repeat, periodic ? (", ewald_table " + std::to_string(gp.ewald_table)).c_str() : "");
-    std::printf("| theta | multipoles | acc. error median | RMS | 99th pct | max | node int./part. | "
-                "particle int./part. | time (s) | CPU time (s) |\n|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    std::printf(
+        "\nlambs30k (%zu particles), %s, eps = 0, reference: %s (all particles); %d "
+        "thread(s), best of %d%s\n\n",
+        p.size(), periodic ? "periodic unit box (Ewald)" : "isolated", dset.c_str(), threads,
+        repeat, periodic ? (", ewald_table " + std::to_string(gp.ewald_table)).c_str() : "");
+    std::printf(
+        "| theta | multipoles | acc. error median | RMS | 99th pct | max | node int./part. | "
+        "particle int./part. | time (s) | CPU time (s) "
+        "|\n|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (bool quad : {true, false}) {
       for (double theta : thetas) {
         gp.opening_angle = theta;
@@ -180,10 +187,11 @@ int main(int argc, char** argv) {
           ea.push_back(std::sqrt(dx * dx + dy * dy + dz * dz) /
                        std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]));
         }
-        std::printf("| %.1f | %s | %.3f%% | %.3f%% | %.3f%% | %.2f%% | %.0f | %.0f | %.4f | %.4f |\n", theta,
-                    quad ? "quadrupole" : "monopole", 100 * bench::quantile(ea, 0.5),
-                    100 * bench::rms(ea), 100 * bench::quantile(ea, 0.99),
-                    100 * bench::quantile(ea, 1.0), tm.node_int, tm.part_int, tm.best_s, tm.best_cpu_s);
+        std::printf(
+            "| %.1f | %s | %.3f%% | %.3f%% | %.3f%% | %.2f%% | %.0f | %.0f | %.4f | %.4f |\n",
+            theta, quad ? "quadrupole" : "monopole", 100 * bench::quantile(ea, 0.5),
+            100 * bench::rms(ea), 100 * bench::quantile(ea, 0.99), 100 * bench::quantile(ea, 1.0),
+            tm.node_int, tm.part_int, tm.best_s, tm.best_cpu_s);
         std::fflush(stdout);
       }
     }

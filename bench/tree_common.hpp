@@ -144,7 +144,8 @@ inline double rms(const std::vector<double>& v) {
 }
 
 // `count` distinct indices out of [0, n), reproducible.
-inline std::vector<std::size_t> random_subset(std::size_t n, std::size_t count, std::uint64_t seed) {
+inline std::vector<std::size_t> random_subset(std::size_t n, std::size_t count,
+                                              std::uint64_t seed) {
   multizoom::ics::Random rng(seed);
   std::vector<std::size_t> idx(n);
   for (std::size_t i = 0; i < n; ++i) idx[i] = i;

@@ -1,6 +1,7 @@
 // multizoom: Tree-SPH with the multi-zoom method. Exit status: 0 success, 2 bad input, 1 failure.
 #include <fmt/format.h>
 #include <omp.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cstdio>
 
@@ -9,6 +10,7 @@
 #include "multizoom/core/error.hpp"
 #include "multizoom/core/memory.hpp"
 #include "multizoom/core/version.hpp"
+#include "multizoom/io/snapshot.hpp"
 
 namespace multizoom::app {
 void set_threads(long long n) {
@@ -18,6 +20,7 @@ void set_threads(long long n) {
 
 int main(int argc, char** argv) {
   using namespace multizoom;
+  io::prepare_hdf5();
   keep_freed_memory();
   CLI::App app{"multizoom: Tree-SPH galaxy formation with the multi-zoom method"};
   app.require_subcommand(1);
@@ -72,6 +75,11 @@ int main(int argc, char** argv) {
   } catch (const RunError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
+  } catch (const YAML::Exception& e) {
+    // A configuration value that a component read without the schema's checks: still bad input.
+    std::fprintf(stderr, "error: configuration (line %d, column %d): %s\n", e.mark.line + 1,
+                 e.mark.column + 1, e.msg.c_str());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -6,7 +6,8 @@
 # Usage: examples/plummer/run.sh OUTDIR [--set section.key=value]...
 #   MULTIZOOM  executable to run (default: build/multizoom of this repository, built if missing)
 #   THREADS    OpenMP threads (default: the OpenMP default, i.e. all cores)
-#   MAX_ENERGY_ERROR  fail when max |E - E0| / |E0| exceeds it (default 1e-4)
+#   MAX_ENERGY_ERROR  fail when max |E - E0| / |E0| exceeds it (default 1e-4 with direct
+#                     summation, 1e-3 with the tree: gravity.method of used_parameters.yaml)
 #   OMP_WAIT_POLICY   default passive here: idle OpenMP threads sleep instead of spinning (on cores
 #                     shared with other jobs, spinning makes 2-thread runs several times slower)
 # Writes OUTDIR/{ics.hdf5, snapshot_000N.hdf5, timeline.csv, used_parameters.yaml, checkpoints/,
@@ -15,7 +16,7 @@ set -euo pipefail
 
 # shellcheck source=../common.sh
 source "$(dirname "${BASH_SOURCE[0]}")/../common.sh"
-example_setup 13 "$@"
+example_setup 14 "$@"
 shift
 
 # Keep the configurations next to the results; the paths are given absolutely with --set.
@@ -24,5 +25,9 @@ cp "$here/ic.yaml" "$here/run.yaml" "$out/"
 "$exe" run "$here/run.yaml" --set "ics.file=$out/ics.hdf5" --set "output.dir=$out" \
   "${threads[@]}" "$@"
 
-"$py" "$here/plot_energy.py" "$out" --max-energy-error "${MAX_ENERGY_ERROR:-1e-4}"
+# The tree's force errors put the energy error near 2e-4 (README.md), direct summation near 2e-6.
+method=$(awk '/^gravity:/ {g = 1; next} /^[^ ]/ {g = 0} g && $1 == "method:" {print $2}' \
+  "$out/used_parameters.yaml")
+[[ $method == tree ]] && max_error=1e-3 || max_error=1e-4
+"$py" "$here/plot_energy.py" "$out" --max-energy-error "${MAX_ENERGY_ERROR:-$max_error}"
 "$py" "$here/plot_lagrangian.py" "$out"

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 
 #include "multizoom/core/error.hpp"
@@ -88,7 +90,8 @@ std::pair<std::vector<std::string>, YAML::Node> parse_override(const std::string
   for (const auto& p : parts)
     if (p.empty()) throw InputError(fmt::format("--set '{}': empty name in '{}'", text, path));
   if (parts.size() > 2)
-    throw InputError(fmt::format("--set '{}': '{}' is nested too deeply (use section.key)", text, path));
+    throw InputError(
+        fmt::format("--set '{}': '{}' is nested too deeply (use section.key)", text, path));
   if (value.empty()) throw InputError(fmt::format("--set '{}': missing value after '='", text));
   YAML::Node node;
   try {
@@ -99,20 +102,54 @@ std::pair<std::vector<std::string>, YAML::Node> parse_override(const std::string
   return {parts, node};
 }
 
+namespace {
+
+// Refuses what yaml-cpp accepts but a configuration must not hold: a key given twice in one
+// mapping (yaml-cpp keeps both and lookups see the first) and keys that are not scalars.
+void check_mapping_keys(const YAML::Node& n, const std::string& file, const std::string& path) {
+  if (n.IsMap()) {
+    std::vector<std::string> seen;
+    for (const auto& kv : n) {
+      const YAML::Mark m = kv.first.Mark();
+      if (!kv.first.IsScalar())
+        throw InputError(
+            fmt::format("{}: line {}, column {}: a key of '{}' is not a plain name "
+                        "(a list or mapping used as a key)",
+                        file, m.line + 1, m.column + 1, path.empty() ? "/" : path));
+      const std::string k = kv.first.Scalar();
+      const std::string full = path.empty() ? k : path + "." + k;
+      if (std::find(seen.begin(), seen.end(), k) != seen.end())
+        throw InputError(fmt::format("{}: line {}: key '{}' appears twice (give each key once)",
+                                     file, m.line + 1, full));
+      seen.push_back(k);
+      check_mapping_keys(kv.second, file, full);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i)
+      check_mapping_keys(n[i], file, fmt::format("{}[{}]", path, i));
+  }
+}
+
+}  // namespace
+
 YAML::Node load_file(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec))
     throw InputError(fmt::format("{}: configuration file not found", file.string()));
   if (std::filesystem::is_directory(file, ec))
     throw InputError(fmt::format("{}: is a directory, not a configuration file", file.string()));
+  if (!std::filesystem::is_regular_file(file, ec))
+    throw InputError(
+        fmt::format("{}: not a regular file (a FIFO, socket or device?)", file.string()));
   std::ifstream in(file);
   if (!in) throw InputError(fmt::format("{}: cannot open configuration file", file.string()));
   try {
     YAML::Node root = YAML::Load(in);
     if (root.IsNull()) return YAML::Node(YAML::NodeType::Map);
     if (!root.IsMap())
-      throw InputError(fmt::format("{}: the configuration must be a mapping of sections",
-                                   file.string()));
+      throw InputError(
+          fmt::format("{}: the configuration must be a mapping of sections", file.string()));
+    check_mapping_keys(root, file.string(), "");
     return root;
   } catch (const YAML::Exception& e) {
     throw InputError(fmt::format("{}: not valid YAML (line {}, column {}): {}", file.string(),
@@ -128,12 +165,18 @@ std::string key_path(const Section& s, const Key& k) {
 
 std::string kind_name(Kind k) {
   switch (k) {
-    case Kind::Double: return "a number";
-    case Kind::Int: return "an integer";
-    case Kind::Bool: return "true or false";
-    case Kind::String: return "a string";
-    case Kind::DoubleList: return "a list of numbers";
-    case Kind::Triple: return "a number or a list of 3 numbers";
+    case Kind::Double:
+      return "a number";
+    case Kind::Int:
+      return "an integer";
+    case Kind::Bool:
+      return "true or false";
+    case Kind::String:
+      return "a string";
+    case Kind::DoubleList:
+      return "a list of numbers";
+    case Kind::Triple:
+      return "a number or a list of 3 numbers";
   }
   return "?";
 }
@@ -159,15 +202,18 @@ std::string range_error(const Key& k, double v) {
 
 // Validates one value; throws InputError naming `where`.
 void check_value(const Key& k, const YAML::Node& n, const std::string& where) {
-  auto fail = [&](const std::string& why) {
-    throw InputError(fmt::format("{}: {}", where, why));
+  auto fail = [&](const std::string& why) { throw InputError(fmt::format("{}: {}", where, why)); };
+  auto scalar_text = [&]() {
+    return n.IsScalar() ? "'" + n.Scalar() + "'"
+                        : std::string("a ") + (n.IsSequence() ? "list"
+                                               : n.IsMap()    ? "mapping"
+                                                              : "null");
   };
-  auto scalar_text = [&]() { return n.IsScalar() ? "'" + n.Scalar() + "'" : std::string("a ") +
-                                     (n.IsSequence() ? "list" : n.IsMap() ? "mapping" : "null"); };
   double v = 0;
   switch (k.kind) {
     case Kind::Double:
-      if (!read_number(n, v)) fail(fmt::format("expected {}, got {}", kind_name(k.kind), scalar_text()));
+      if (!read_number(n, v))
+        fail(fmt::format("expected {}, got {}", kind_name(k.kind), scalar_text()));
       if (auto e = range_error(k, v); !e.empty()) fail(e);
       break;
     case Kind::Int: {
@@ -199,20 +245,23 @@ void check_value(const Key& k, const YAML::Node& n, const std::string& where) {
     case Kind::String:
       if (!n.IsScalar() || n.Scalar().empty())
         fail(fmt::format("expected {}, got {}", kind_name(k.kind), scalar_text()));
+      if (n.Scalar().find('\0') != std::string::npos)
+        fail("contains a NUL character (a path or name cannot hold one)");
       break;
     case Kind::DoubleList:
     case Kind::Triple: {
       if (n.IsScalar()) {
-        if (!read_number(n, v)) fail(fmt::format("expected {}, got {}", kind_name(k.kind), scalar_text()));
+        if (!read_number(n, v))
+          fail(fmt::format("expected {}, got {}", kind_name(k.kind), scalar_text()));
         if (auto e = range_error(k, v); !e.empty()) fail(e);
         break;
       }
-      if (!n.IsSequence()) fail(fmt::format("expected {}, got {}", kind_name(k.kind), scalar_text()));
+      if (!n.IsSequence())
+        fail(fmt::format("expected {}, got {}", kind_name(k.kind), scalar_text()));
       if (k.kind == Kind::Triple && n.size() != 3)
         fail(fmt::format("expected {}, got a list of {}", kind_name(k.kind), n.size()));
       for (std::size_t i = 0; i < n.size(); ++i) {
-        if (!read_number(n[i], v))
-          fail(fmt::format("entry {} is not a number", i));
+        if (!read_number(n[i], v)) fail(fmt::format("entry {} is not a number", i));
         if (auto e = range_error(k, v); !e.empty()) fail(fmt::format("entry {} {}", i, e));
       }
       break;
@@ -282,12 +331,15 @@ YAML::Node validate(const Schema& schema, const YAML::Node& input, const std::st
       throw InputError(fmt::format("{}: unknown key '{}.{}'{}", origin_set, path[0], path[1],
                                    suggest(path[1], key_names(*sec))));
     if (root[path[0]] && !root[path[0]].IsMap())
-      throw InputError(fmt::format("{}: section '{}' in {} is not a mapping", origin_set, path[0],
-                                   origin));
+      throw InputError(
+          fmt::format("{}: section '{}' in {} is not a mapping", origin_set, path[0], origin));
     root[path[0]][path[1]] = value;
   }
 
   // Unknown sections and keys.
+  if (!root.IsMap())
+    throw InputError(fmt::format("{}: the configuration must be a mapping of sections", origin));
+  check_mapping_keys(root, origin, "");
   for (const auto& kv : root) {
     const std::string name = kv.first.as<std::string>();
     if (top && find_key(*top, name)) continue;
@@ -335,11 +387,18 @@ void write_yaml(const YAML::Node& node, const std::filesystem::path& file) {
     YAML::Emitter em;
     em << node;
     out << em.c_str() << "\n";
-    if (!out) throw RunError(fmt::format("{}: write failed", tmp));
+    out.close();
+    if (!out) {
+      const std::string cause = std::strerror(errno);
+      std::error_code rm;
+      std::filesystem::remove(tmp, rm);
+      throw RunError(fmt::format("{}: write failed: {}", tmp, cause));
+    }
   }
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
-  if (ec) throw RunError(fmt::format("{}: cannot rename to {}: {}", tmp, file.string(), ec.message()));
+  if (ec)
+    throw RunError(fmt::format("{}: cannot rename to {}: {}", tmp, file.string(), ec.message()));
 }
 
 std::string document(const Schema& schema) {

@@ -1,9 +1,10 @@
-#include "multizoom/core/parallel.hpp"
 #include "multizoom/core/morton.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+
+#include "multizoom/core/parallel.hpp"
 
 namespace multizoom {
 

@@ -1,8 +1,9 @@
-#include "multizoom/core/parallel.hpp"
 #include "multizoom/core/particles.hpp"
 
 #include <algorithm>
 #include <cmath>
+
+#include "multizoom/core/parallel.hpp"
 
 namespace multizoom {
 

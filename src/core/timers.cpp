@@ -33,7 +33,8 @@ std::string PhaseTimers::table(double total) const {
   out += fmt::format("{:<16} {:>12.3f} {:>7.1f}%\n", "other", rest > 0 ? rest : 0.0,
                      total > 0 && rest > 0 ? 100.0 * rest / total : 0.0);
   out += fmt::format("{:<16} {:>12.3f}\n", "total", total);
-  out += fmt::format("peak memory: {:.1f} MiB\n", static_cast<double>(peak_memory_bytes()) / 1048576.0);
+  out += fmt::format("peak memory: {:.1f} MiB\n",
+                     static_cast<double>(peak_memory_bytes()) / 1048576.0);
   return out;
 }
 

@@ -6,6 +6,8 @@
 
 namespace multizoom {
 
-std::string code_version() { return std::string(kVersion) + " (git " + kGitRevision + ")"; }
+std::string code_version() {
+  return std::string(kVersion) + " (git " + kGitRevision + ")";
+}
 
 }  // namespace multizoom

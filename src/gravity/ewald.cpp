@@ -52,7 +52,8 @@ void real_term(const double R[3], bool subtract_newton, EwaldValue& v) {
   }
   pot = -erfc_term / r;
   q = (erfc_term + 2.0 * ar / kSqrtPi * ex) / (r2 * r);
-  qp = -3.0 * erfc_term / (r2 * r2) - 2.0 * kAlpha / kSqrtPi * ex * (3.0 / (r2 * r) + 2.0 * kAlpha * kAlpha / r);
+  qp = -3.0 * erfc_term / (r2 * r2) -
+       2.0 * kAlpha / kSqrtPi * ex * (3.0 / (r2 * r) + 2.0 * kAlpha * kAlpha / r);
   v.pot += pot;
   for (int a = 0; a < 3; ++a) v.f[a] -= q * R[a];
   // d(-q R_a)/dR_b = -q delta_ab - q'(R) R_a R_b / R
@@ -89,17 +90,24 @@ EwaldValue sum(const std::array<double, 3>& r, bool correction) {
 
 }  // namespace
 
-EwaldValue ewald_exact(const std::array<double, 3>& r) { return sum(r, false); }
+EwaldValue ewald_exact(const std::array<double, 3>& r) {
+  return sum(r, false);
+}
 
-EwaldValue ewald_correction_exact(const std::array<double, 3>& r) { return sum(r, true); }
+EwaldValue ewald_correction_exact(const std::array<double, 3>& r) {
+  return sum(r, true);
+}
 
-double ewald_self_potential() { return ewald_correction_exact({0.0, 0.0, 0.0}).pot; }
+double ewald_self_potential() {
+  return ewald_correction_exact({0.0, 0.0, 0.0}).pot;
+}
 
 std::filesystem::path EwaldTable::default_cache_dir() {
   if (const char* c = std::getenv("MULTIZOOM_CACHE"); c && *c) return c;
   if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x)
     return std::filesystem::path(x) / "multizoom";
-  if (const char* h = std::getenv("HOME"); h && *h) return std::filesystem::path(h) / ".cache/multizoom";
+  if (const char* h = std::getenv("HOME"); h && *h)
+    return std::filesystem::path(h) / ".cache/multizoom";
   return {};
 }
 
@@ -116,7 +124,8 @@ bool EwaldTable::load(const std::filesystem::path& file) {
   in.read(reinterpret_cast<char*>(&n), sizeof n);
   if (!in || std::memcmp(magic, kMagic, sizeof magic) != 0 || n != n_) return false;
   const std::size_t count = data_.size();
-  in.read(reinterpret_cast<char*>(data_.data()), static_cast<std::streamsize>(count * sizeof(float)));
+  in.read(reinterpret_cast<char*>(data_.data()),
+          static_cast<std::streamsize>(count * sizeof(float)));
   if (!in) return false;
   // Spot-check one node against the exact sum so a damaged cache is never used.
   const int i = n_ / 3, j = n_ / 5, k = n_ / 7;
@@ -184,8 +193,8 @@ EwaldValue EwaldTable::correction(const std::array<double, 3>& r) const {
   for (int c = 0; c < 8; ++c) {
     const int dx = c >> 2 & 1, dy = c >> 1 & 1, dz = c & 1;
     const double wt = (dx ? w[0] : 1 - w[0]) * (dy ? w[1] : 1 - w[1]) * (dz ? w[2] : 1 - w[2]);
-    const float* d = &data_[10 * ((static_cast<std::size_t>(i0[0] + dx) * m + (i0[1] + dy)) * m +
-                                  (i0[2] + dz))];
+    const float* d =
+        &data_[10 * ((static_cast<std::size_t>(i0[0] + dx) * m + (i0[1] + dy)) * m + (i0[2] + dz))];
     for (int q = 0; q < 10; ++q) acc[q] += wt * d[q];
   }
   EwaldValue v;

@@ -81,7 +81,7 @@ Acc cells_spline(const Lists& L, float tx, float ty, float tz, float h, bool qua
     const float psi2 = 1.0f / r2s;
     const float far = r2 >= h * h ? qon : 0.0f;
     const float g2 = far * std::sqrt(psi2) * psi2 * psi2;  // psi^5
-    const float g3 = g2 * psi2;                              // psi^7
+    const float g3 = g2 * psi2;                            // psi^7
     const float qdx = q0[j] * dx + q1[j] * dy + q2[j] * dz;
     const float qdy = q1[j] * dx + q3[j] * dy + q4[j] * dz;
     const float qdz = q2[j] * dx + q4[j] * dy + q5[j] * dz;
@@ -165,18 +165,18 @@ Acc cells_quadrupole(const Lists& L, float tx, float ty, float tz, float eps2) {
     const float u = dx * dx + dy * dy + dz * dz + eps2;
     const float psi = 1.0f / std::sqrt(u);
     const float psi2 = psi * psi;
-    const float g1 = cm[j] * psi * psi2;          // M psi^3
-    const float g2 = psi * psi2 * psi2;           // psi^5 (times 3 below)
-    const float g3 = g2 * psi2;                   // psi^7 (times 15 below)
+    const float g1 = cm[j] * psi * psi2;  // M psi^3
+    const float g2 = psi * psi2 * psi2;   // psi^5 (times 3 below)
+    const float g3 = g2 * psi2;           // psi^7 (times 15 below)
     const float qdx = q0[j] * dx + q1[j] * dy + q2[j] * dz;
     const float qdy = q1[j] * dx + q3[j] * dy + q4[j] * dz;
     const float qdz = q2[j] * dx + q4[j] * dy + q5[j] * dz;
     const float dqd = dx * qdx + dy * qdy + dz * qdz;
-    const float radial = g1 + 2.5f * g3 * dqd;    // (1/6) * 15 psi^7 (d.Q.d)
-    ax += radial * dx - g2 * qdx;                 // (1/3) * 3 psi^5 Q d
+    const float radial = g1 + 2.5f * g3 * dqd;  // (1/6) * 15 psi^7 (d.Q.d)
+    ax += radial * dx - g2 * qdx;               // (1/3) * 3 psi^5 Q d
     ay += radial * dy - g2 * qdy;
     az += radial * dz - g2 * qdz;
-    pot -= cm[j] * psi + 0.5f * g2 * dqd;         // (1/6) * 3 psi^5 (d.Q.d)
+    pot -= cm[j] * psi + 0.5f * g2 * dqd;  // (1/6) * 3 psi^5 (d.Q.d)
   }
   return {ax, ay, az, pot};
 }

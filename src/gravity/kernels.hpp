@@ -70,9 +70,10 @@ class Lists {
 };
 
 // Sums both lists on the targets tx/ty/tz[0..n) (relative to the group centre) and writes
-// out_ax.. (single precision, unscaled by G), with the softening `soft`. `self[k]` is the source-tree index of target k, masked
-// out of the particle list (UINT32_MAX when targets are not sources). Compiled with -ffast-math
-// (reciprocal square root with a Newton step, reassociated sums): deterministic for a given build.
+// out_ax.. (single precision, unscaled by G), with the softening `soft`. `self[k]` is the
+// source-tree index of target k, masked out of the particle list (UINT32_MAX when targets are not
+// sources). Compiled with -ffast-math (reciprocal square root with a Newton step, reassociated
+// sums): deterministic for a given build.
 struct Softening {
   bool spline = false;  // cubic spline with support h, else Plummer with eps^2 = eps2
   float eps2 = 0;
@@ -80,7 +81,6 @@ struct Softening {
 };
 void group_kernel(const Lists& L, const float* tx, const float* ty, const float* tz,
                   const std::uint32_t* self, std::size_t n, const Softening& soft, bool quadrupole,
-                  float* out_ax,
-                  float* out_ay, float* out_az, float* out_pot);
+                  float* out_ax, float* out_ay, float* out_az, float* out_pot);
 
 }  // namespace multizoom::gravity::kernel

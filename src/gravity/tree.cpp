@@ -1,5 +1,6 @@
 #include "multizoom/gravity/tree.hpp"
 
+#include <fmt/format.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <limits>
 
 #include "kernels.hpp"
+#include "multizoom/core/error.hpp"
 #include "multizoom/core/parallel.hpp"
 #include "multizoom/core/timers.hpp"
 #include "multizoom/octree/octree.hpp"
@@ -25,6 +27,8 @@ namespace {
 // correction is accurate as a Taylor expansion about its centre; wider groups (sparse regions) are
 // split: nodes into their children, leaves by halving their Morton range (push_narrow).
 constexpr double kTaylorRadius = 1.0 / 32.0;
+// The smallest softening, relative to the root cell, that the single-precision kernels resolve.
+constexpr double kMinSofteningOverRoot = 1e-10;
 
 struct StackEntry {
   std::uint32_t node;
@@ -114,8 +118,8 @@ struct alignas(64) WalkNode {
   double cx, cy, cz;  // centre of mass
   double safe2;       // (sqrt(3) side / 2 + delta)^2: closer groups must open the node
   double open2;       // (side / theta)^2 (geometric criterion)
-  float side;         // cell side
-  float mass;         // total mass (single precision, for the lists)
+  float side;         // cell side in units of the root's side (Scales)
+  float mass;         // total mass in units of the root's (single precision, for the lists)
   std::int32_t first_child;
   std::uint32_t begin, end;
   std::uint8_t n_child;
@@ -123,7 +127,27 @@ struct alignas(64) WalkNode {
 
 static_assert(sizeof(WalkNode) == 64, "a walk node must fill exactly one cache line");
 
-std::vector<WalkNode> walk_nodes(const Octree& t, double theta) {
+// The units of the single-precision interaction lists: the root cell's side L and the total mass
+// M. Positions, masses, quadrupoles and softening enter the kernels divided by L, M and M L^2,
+// and the results are scaled back by G M / L^2 (accelerations) and G M / L (potentials), so that
+// no unit system overflows or underflows single precision (issue 14: a galaxy in cgs units).
+struct Scales {
+  double L = 1, M = 1;
+  double inv_L = 1, inv_M = 1;
+};
+
+Scales tree_scales(const Octree& t) {
+  Scales s;
+  if (t.n_nodes() == 0) return s;
+  const double side = 2.0 * t.half[0];
+  if (side > 0 && std::isfinite(side)) s.L = side;
+  if (t.mass[0] > 0 && std::isfinite(t.mass[0])) s.M = t.mass[0];
+  s.inv_L = 1.0 / s.L;
+  s.inv_M = 1.0 / s.M;
+  return s;
+}
+
+std::vector<WalkNode> walk_nodes(const Octree& t, double theta, const Scales& sc) {
   const std::size_t n = t.n_nodes();
   std::vector<WalkNode> w(n);
   const double sqrt3 = std::sqrt(3.0);
@@ -137,8 +161,8 @@ std::vector<WalkNode> walk_nodes(const Octree& t, double theta) {
             t.cz[i],
             safe * safe,
             side * side / (theta * theta),
-            static_cast<float>(side),
-            static_cast<float>(t.mass[i]),
+            static_cast<float>(side * sc.inv_L),
+            static_cast<float>(t.mass[i] * sc.inv_M),
             t.first_child[i],
             t.begin[i],
             t.end[i],
@@ -159,9 +183,10 @@ struct WalkSetup {
   bool quadrupole;
   Opening opening;
   double theta_inv;
-  double tol_over_G;  // relative criterion: M s^2 / d^4 <= (alpha / G) |a_old|
-  kernel::Softening soft;
+  double tol_over_G;       // relative criterion: M s^2 / d^4 <= (alpha / G) |a_old|
+  kernel::Softening soft;  // in units of sc.L
   double G;
+  Scales sc;
 };
 
 double nearest_shift(double d, double L) {
@@ -185,7 +210,7 @@ void walk_group(const WalkSetup& w, const Group& g, double amin, kernel::Lists& 
     stack.pop_back();
     const WalkNode& nd = nodes[e.node];
     if constexpr (kPeriodic) {
-      if (!e.fixed && nd.side <= w.cut_size) {
+      if (!e.fixed && nd.side * w.sc.L <= w.cut_size) {
         e.sx = nearest_shift(nd.cx - g.gx, w.L);
         e.sy = nearest_shift(nd.cy - g.gy, w.L);
         e.sz = nearest_shift(nd.cz - g.gz, w.L);
@@ -202,13 +227,16 @@ void walk_group(const WalkSetup& w, const Group& g, double amin, kernel::Lists& 
       const double ey = std::max(0.0, std::abs(dy) - g.hy);
       const double ez = std::max(0.0, std::abs(dz) - g.hz);
       const double d2 = ex * ex + ey * ey + ez * ez;
-      if (d2 > nd.safe2)
+      if (d2 > nd.safe2) {
+        const double side = nd.side * w.sc.L;
         accept = geometric ? d2 > nd.open2
-                           : static_cast<double>(nd.mass) * nd.side * nd.side <= tol * d2 * d2;
+                           : static_cast<double>(nd.mass) * w.sc.M * side * side <= tol * d2 * d2;
+      }
     }
     if (accept) {
-      lists.add_cell(static_cast<float>(dx), static_cast<float>(dy), static_cast<float>(dz),
-                     nd.mass, t.quadf[e.node].data());
+      const double il = w.sc.inv_L;
+      lists.add_cell(static_cast<float>(dx * il), static_cast<float>(dy * il),
+                     static_cast<float>(dz * il), nd.mass, t.quadf[e.node].data());
     } else if (nd.first_child < 0) {
       for (std::uint32_t j = nd.begin; j < nd.end; ++j) {
         double px = t.x[j] - g.gx, py = t.y[j] - g.gy, pz = t.z[j] - g.gz;
@@ -223,8 +251,9 @@ void walk_group(const WalkSetup& w, const Group& g, double amin, kernel::Lists& 
             pz -= nearest_shift(pz, w.L);
           }
         }
-        lists.add_particle(static_cast<float>(px), static_cast<float>(py), static_cast<float>(pz),
-                           static_cast<float>(t.m[j]), j);
+        const double il = w.sc.inv_L;
+        lists.add_particle(static_cast<float>(px * il), static_cast<float>(py * il),
+                           static_cast<float>(pz * il), static_cast<float>(t.m[j] * w.sc.inv_M), j);
       }
     } else {
       const std::uint32_t f = static_cast<std::uint32_t>(nd.first_child);
@@ -380,7 +409,17 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
     return;
   }
 
-  const std::vector<WalkNode> wnodes = walk_nodes(src, p_.opening_angle);
+  const Scales sc = tree_scales(src);
+  // Single precision spans the root cell down to the softening only within a range: below
+  // 1e-10 of the root's side (squared 1e-20, cubed 1e-30) a close pair's 1 / r^3 nears the float
+  // limits. Such a spread (a particle escaped far away) needs the double-precision direct sum.
+  if (p_.softening > 0 && p_.softening < kMinSofteningOverRoot * sc.L)
+    throw RunError(fmt::format(
+        "tree gravity: the particles span a cube of side {:.3g}, {:.3g} times gravity.softening "
+        "= {:.3g}: beyond the single-precision tree's range of {:.0g} (a particle far from the "
+        "others?); use gravity.method: direct, or remove the outlying particles",
+        sc.L, sc.L / p_.softening, p_.softening, 1.0 / kMinSofteningOverRoot));
+  const std::vector<WalkNode> wnodes = walk_nodes(src, p_.opening_angle, sc);
   WalkSetup w{wnodes.data(),
               &src,
               tgt,
@@ -392,9 +431,11 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
               p_.opening,
               1.0 / p_.opening_angle,
               p_.tolerance / p_.G,
-              kernel::Softening{p_.spline, static_cast<float>(p_.softening * p_.softening),
-                                static_cast<float>(kSplineFactor * p_.softening)},
-              p_.G};
+              kernel::Softening{
+                  p_.spline, static_cast<float>(p_.softening * p_.softening * sc.inv_L * sc.inv_L),
+                  static_cast<float>(kSplineFactor * p_.softening * sc.inv_L)},
+              p_.G,
+              sc};
   // The relative criterion needs previous accelerations: without them, a geometric pass first.
   const bool first_pass = p_.opening == Opening::Relative && !t.previous_valid;
   std::uint64_t n_cell = 0, n_part = 0;
@@ -427,20 +468,21 @@ void TreeSolver::compute(const Sources& s, const Targets& t) const {
         buf.resize(nt);
         for (std::size_t k = 0; k < nt; ++k) {
           const std::uint32_t kk = g.begin + static_cast<std::uint32_t>(k);
-          buf.tx[k] = static_cast<float>(tgt->x[kk] - g.gx);
-          buf.ty[k] = static_cast<float>(tgt->y[kk] - g.gy);
-          buf.tz[k] = static_cast<float>(tgt->z[kk] - g.gz);
+          buf.tx[k] = static_cast<float>((tgt->x[kk] - g.gx) * sc.inv_L);
+          buf.ty[k] = static_cast<float>((tgt->y[kk] - g.gy) * sc.inv_L);
+          buf.tz[k] = static_cast<float>((tgt->z[kk] - g.gz) * sc.inv_L);
           buf.self[k] = t.same_as_sources ? kk : std::numeric_limits<std::uint32_t>::max();
         }
         kernel::group_kernel(lists, buf.tx.data(), buf.ty.data(), buf.tz.data(), buf.self.data(),
                              nt, wp.soft, wp.quadrupole, buf.ax.data(), buf.ay.data(),
                              buf.az.data(), buf.pot.data());
+        const double ga = wp.G * sc.M * sc.inv_L * sc.inv_L, gp = wp.G * sc.M * sc.inv_L;
         for (std::size_t k = 0; k < nt; ++k) {
           const std::uint32_t o = tgt->index[g.begin + k];
-          t.ax[o] = wp.G * buf.ax[k];
-          t.ay[o] = wp.G * buf.ay[k];
-          t.az[o] = wp.G * buf.az[k];
-          t.pot[o] = wp.G * buf.pot[k];
+          t.ax[o] = ga * buf.ax[k];
+          t.ay[o] = ga * buf.ay[k];
+          t.az[o] = ga * buf.az[k];
+          t.pot[o] = gp * buf.pot[k];
         }
         n_cell += static_cast<std::uint64_t>(g.end - g.begin) * lists.n_cells();
         n_part += static_cast<std::uint64_t>(g.end - g.begin) * lists.n_particles();

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "multizoom/core/error.hpp"
+#include "multizoom/core/memory.hpp"
 #include "multizoom/cosmology/growth.hpp"
 #include "multizoom/ics/spectrum.hpp"
 #include "multizoom/ics/zeldovich.hpp"
@@ -57,6 +58,8 @@ CosmoIcParams parse_cosmo_ics(const YAML::Node& s, const std::string& origin,
   p.n = s["n"].as<int>();
   if (p.n % 2 != 0)
     throw InputError(fmt::format("{}: cosmo_ics.n: must be even, got {}", origin, p.n));
+  // Dark matter and gas, and the displacement grids and transforms beside them.
+  check_memory(2.0 * p.n * p.n * p.n, 4 * kParticleBytes, "cosmo_ics.n", origin);
   p.box = s["box"].as<double>();
   p.spectral_index = s["spectral_index"].as<double>();
   if (s["table"]) {

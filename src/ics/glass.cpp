@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "multizoom/core/error.hpp"
+#include "multizoom/core/memory.hpp"
 #include "multizoom/gravity/direct.hpp"
 #include "multizoom/gravity/gravity.hpp"
 #include "multizoom/ics/random.hpp"
@@ -53,6 +54,8 @@ GlassParams parse_glass(const YAML::Node& s, const std::string& origin) {
     const std::uint64_t k = s["n_side"].as<std::uint64_t>();
     p.n = k * k * k;
   }
+  check_memory(static_cast<double>(p.n), 3 * kParticleBytes, s["n"] ? "glass.n" : "glass.n_side",
+               origin);
   p.box = s["box"].as<double>();
   p.mass = s["mass"].as<double>();
   p.seed = s["seed"].as<std::uint64_t>();

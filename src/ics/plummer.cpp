@@ -11,7 +11,10 @@ config::Section plummer_schema() {
   using config::Kind;
   config::Section s{"plummer", {}};
   auto k = [](std::string name, Kind kind, std::string dflt, std::string help, double min,
-              bool excl) { return config::key(std::move(name), kind, std::move(dflt), std::move(help), min, INFINITY, excl); };
+              bool excl) {
+    return config::key(std::move(name), kind, std::move(dflt), std::move(help), min, INFINITY,
+                       excl);
+  };
   s.keys.push_back(k("n", Kind::Int, "1024", "number of particles", 1, false));
   s.keys.push_back(k("mass", Kind::Double, "1.0", "total mass", 0, true));
   s.keys.push_back(k("scale_radius", Kind::Double, "0.5890486225480862",

@@ -2,7 +2,9 @@
 
 namespace multizoom::ics {
 
-double Random::uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+double Random::uniform() {
+  return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
+}
 
 double Random::uniform_open() {
   double u = 0;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "multizoom/core/error.hpp"
+#include "multizoom/core/memory.hpp"
 
 namespace multizoom::ics {
 
@@ -33,6 +34,7 @@ config::Section sedov_schema() {
 SedovParams sedov_params(const YAML::Node& sec, const std::string& origin) {
   SedovParams p;
   p.n = sec["n"].as<std::uint64_t>();
+  check_memory(static_cast<double>(p.n) * p.n * p.n, 2 * kParticleBytes, "sedov.n", origin);
   p.size = sec["size"].as<double>();
   p.density = sec["density"].as<double>();
   p.energy = sec["energy"].as<double>();

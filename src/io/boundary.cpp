@@ -225,6 +225,10 @@ void write_boundary_file(const std::filesystem::path& file, const BoundaryHeader
     write_sets(f.get(), "Ghosts", steps, &BoundaryStep::ghosts, &BoundaryStep::ghost_grad);
     write_sets(f.get(), "Sources", steps, &BoundaryStep::sources, nullptr, true);
     h5::commit(f, tmp, final_path);
+  } catch (const RunError& e) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw h5::in_file(e, tmp);
   } catch (...) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
@@ -241,7 +245,7 @@ BoundaryHeader read_boundary_header(const std::filesystem::path& file,
         "{}: not a multizoom boundary file (groups /Header and /Steps expected)", name));
   h5::Handle hd = h5::open_group(f.get(), "Header");
   const std::string what = name + ": /Header";
-  auto num = [&](const char* a) { return h5::read_attr_doubles(hd.get(), a, what).at(0); };
+  auto num = [&](const char* a) { return h5::read_attr_double(hd.get(), a, what); };
   BoundaryHeader h;
   const auto lo = h5::read_attr_doubles(hd.get(), "RegionLo", what);
   const auto box = h5::read_attr_doubles(hd.get(), "BoxSize", what);
@@ -266,6 +270,15 @@ BoundaryHeader read_boundary_header(const std::filesystem::path& file,
   h.units.velocity_in_cm_per_s = num("UnitVelocity_in_cm_per_s");
   h.units.G = num("GravityConstantInternal");
   h.units.physical = num("PhysicalUnits") != 0;
+  for (const auto& [key, v] :
+       {std::pair{"ParentTimeStep", h.parent_dt}, std::pair{"RegionSize", h.size},
+        std::pair{"ParentSoftening", h.parent_softening}, std::pair{"SourceShell", h.source_shell},
+        std::pair{"MeanDensity", h.mean_density}, std::pair{"GravityConstantInternal", h.units.G}})
+    if (!std::isfinite(v) || v < 0 || (v == 0 && std::string(key) == "ParentTimeStep"))
+      throw InputError(fmt::format("{}/{}: {} is not a valid value", what, key, v));
+  for (int d = 0; d < 3; ++d)
+    if (!std::isfinite(h.lo[d]) || !std::isfinite(h.box[d]))
+      throw InputError(fmt::format("{}/RegionLo, BoxSize: values must be finite", what));
   if (!(h.size > 0) || h.grid < 2 || h.grid > 1024 || !(h.mean_density >= 0))
     throw InputError(fmt::format(
         "{}: RegionSize {} must be positive, GridNodes {} in [2, 1024], MeanDensity {} >= 0", what,

@@ -45,6 +45,37 @@ Particles read_particles(hid_t file, const char* group, const std::string& name)
   return p;
 }
 
+// Checks a checkpoint's particles as strictly as ICs: at least one (for the particles), finite
+// state, positive masses, known types and phases, unique IDs, non-negative gas fields.
+void validate_particles(const Particles& p, const std::string& where, bool need_particles) {
+  if (need_particles && p.size() == 0)
+    throw InputError(fmt::format("{}: holds no particles", where));
+  for (const auto& fld : kDoubleFields)
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (!std::isfinite((p.*fld.member)[i]))
+        throw InputError(fmt::format("{}/{}: non-finite value {} of particle ID {}", where,
+                                     fld.name, (p.*fld.member)[i], p.id[i]));
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(p.mass[i] > 0))
+      throw InputError(fmt::format("{}/mass: mass {} of particle ID {} is not positive", where,
+                                   p.mass[i], p.id[i]));
+    if (p.type[i] >= kNumTypes)
+      throw InputError(fmt::format("{}/type: type {} of particle ID {} is not 0..{}", where,
+                                   p.type[i], p.id[i], kNumTypes - 1));
+    if (p.phase[i] > 1)
+      throw InputError(fmt::format("{}/phase: phase {} of particle ID {} is not 0 or 1", where,
+                                   p.phase[i], p.id[i]));
+    if (p.u[i] < 0 || p.rho[i] < 0 || p.hsml[i] < 0)
+      throw InputError(
+          fmt::format("{}: particle ID {} has a negative u, rho or hsml", where, p.id[i]));
+  }
+  std::vector<std::uint64_t> sorted = p.id;
+  std::sort(sorted.begin(), sorted.end());
+  const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
+  if (dup != sorted.end())
+    throw InputError(fmt::format("{}/id: ID {} appears more than once", where, *dup));
+}
+
 }  // namespace
 
 std::string checkpoint_name(std::uint64_t step) {
@@ -79,6 +110,10 @@ void write_checkpoint(const std::filesystem::path& file, const Particles& p, con
     write_particles(f.get(), "Particles", p);
     if (ghosts.size() > 0) write_particles(f.get(), "Ghosts", ghosts);
     h5::commit(f, tmp, final_path);
+  } catch (const RunError& e) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw h5::in_file(e, tmp);
   } catch (...) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);
@@ -96,16 +131,27 @@ Particles read_checkpoint(const std::filesystem::path& file, RunState& s, Partic
                     name));
   h5::Handle st = h5::open_group(f.get(), "State");
   const std::string what = name + ": /State";
-  s.step = static_cast<std::uint64_t>(h5::read_attr_doubles(st.get(), "Step", what).at(0));
-  s.time = h5::read_attr_doubles(st.get(), "Time", what).at(0);
-  s.next_output =
-      static_cast<std::uint64_t>(h5::read_attr_doubles(st.get(), "NextOutput", what).at(0));
-  s.wall_s = h5::read_attr_doubles(st.get(), "WallSeconds", what).at(0);
-  s.threads = static_cast<std::int64_t>(h5::read_attr_doubles(st.get(), "Threads", what).at(0));
+  // Counts stored as doubles or integers: refused unless exact non-negative integers.
+  auto count = [&](const char* attr) {
+    const auto v = h5::read_attr_u64(st.get(), attr, what);
+    if (v.size() != 1)
+      throw InputError(
+          fmt::format("{}: attribute '{}' has {} values, expected one", what, attr, v.size()));
+    return v[0];
+  };
+  s.step = count("Step");
+  s.time = h5::read_attr_double(st.get(), "Time", what);
+  if (!std::isfinite(s.time))
+    throw InputError(fmt::format("{}/Time: {} is not a finite time", what, s.time));
+  s.next_output = count("NextOutput");
+  s.wall_s = h5::read_attr_double(st.get(), "WallSeconds", what);
+  s.threads = static_cast<std::int64_t>(count("Threads"));
   // Absent in checkpoints of versions before adaptive steps: no limit.
   s.step_limit = H5Aexists(st.get(), "StepLimit") > 0
-                     ? h5::read_attr_doubles(st.get(), "StepLimit", what).at(0)
+                     ? h5::read_attr_double(st.get(), "StepLimit", what)
                      : INFINITY;
+  if (!(s.step_limit > 0))
+    throw InputError(fmt::format("{}/StepLimit: {} must be positive", what, s.step_limit));
   s.config_yaml = h5::read_attr_string(st.get(), "Configuration", what);
   s.counters.clear();
   if (H5Aexists(st.get(), "CounterNames") > 0) {
@@ -119,8 +165,11 @@ Particles read_checkpoint(const std::filesystem::path& file, RunState& s, Partic
     }
   }
   Particles p = read_particles(f.get(), "Particles", name);
-  if (ghosts)
+  validate_particles(p, name + ": /Particles", true);
+  if (ghosts) {
     *ghosts = h5::exists(f.get(), "Ghosts") ? read_particles(f.get(), "Ghosts", name) : Particles{};
+    validate_particles(*ghosts, name + ": /Ghosts", false);
+  }
   return p;
 }
 

@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "multizoom/core/error.hpp"
+
 namespace multizoom::h5 {
 
 // Owns one HDF5 identifier and closes it with the matching H5*close.
@@ -35,6 +37,13 @@ class Handle {
     if (id_ >= 0 && closer_) closer_(id_);
     id_ = -1;
   }
+  // Closes now and reports the closer's result (a dataset's close writes its buffered data: a
+  // failure there is a lost write). The handle is empty afterwards either way.
+  bool close() {
+    const herr_t r = (id_ >= 0 && closer_) ? closer_(id_) : 0;
+    id_ = -1;
+    return r >= 0;
+  }
 
  private:
   hid_t id_ = -1;
@@ -43,6 +52,20 @@ class Handle {
 
 // Turns off HDF5's automatic error printing (once per process; idempotent).
 void silence_errors();
+
+// The cause of the last failed HDF5 call, from HDF5's error stack: the system's error text where
+// the failure was a system call ("No space left on device"), else HDF5's innermost message.
+std::string error_cause();
+
+// Name of the checksum attribute every dataset written here carries (FNV-1a over its bytes).
+inline constexpr const char* kChecksumAttribute = "Checksum_FNV1a64";
+
+// 64-bit FNV-1a checksum of n bytes.
+std::uint64_t checksum(const void* data, std::size_t n);
+
+// Re-opens a closed file and checks that every dataset reads back whole and matches its checksum
+// attribute; throws RunError naming the file and dataset otherwise.
+void verify(const std::string& path);
 
 // Opens an existing file read-only; throws InputError for missing, non-HDF5 or damaged files.
 Handle open_read(const std::string& path);
@@ -56,7 +79,11 @@ Handle create_group(hid_t loc, const std::string& name);
 
 // Attributes. Reading converts to the requested native type; `what` names the object in errors.
 std::vector<double> read_attr_doubles(hid_t loc, const std::string& name, const std::string& what);
-std::vector<std::uint64_t> read_attr_u64(hid_t loc, const std::string& name, const std::string& what);
+// A scalar (one-element) numeric attribute; InputError when it is empty or has several values.
+double read_attr_double(hid_t loc, const std::string& name, const std::string& what);
+// Unsigned integers stored as any integer or float type, refused unless exactly convertible.
+std::vector<std::uint64_t> read_attr_u64(hid_t loc, const std::string& name,
+                                         const std::string& what);
 std::string read_attr_string(hid_t loc, const std::string& name, const std::string& what);
 void write_attr(hid_t loc, const std::string& name, double v);
 void write_attr(hid_t loc, const std::string& name, std::int64_t v);
@@ -67,12 +94,14 @@ void write_attr(hid_t loc, const std::string& name, const std::string& v);
 
 // Shape of a dataset.
 std::vector<hsize_t> dataset_shape(hid_t loc, const std::string& name, const std::string& what);
-// Reads a whole dataset converted to native double / uint64 / uint8.
+// Reads a whole dataset converted to native double / uint64 / uint8 (integers: refused unless the
+// stored values convert exactly: no negative or too large values).
 std::vector<double> read_doubles(hid_t loc, const std::string& name, const std::string& what);
 std::vector<std::uint64_t> read_u64(hid_t loc, const std::string& name, const std::string& what);
 std::vector<std::uint8_t> read_u8(hid_t loc, const std::string& name, const std::string& what);
 // Writes a dataset of shape {rows} (cols == 1) or {rows, cols}.
-void write_doubles(hid_t loc, const std::string& name, const double* data, hsize_t rows, hsize_t cols);
+void write_doubles(hid_t loc, const std::string& name, const double* data, hsize_t rows,
+                   hsize_t cols);
 void write_u64(hid_t loc, const std::string& name, const std::uint64_t* data, hsize_t rows);
 void write_u8(hid_t loc, const std::string& name, const std::uint8_t* data, hsize_t rows);
 
@@ -83,7 +112,11 @@ void write_chunked(hid_t loc, const std::string& name, hid_t mem, hid_t file_typ
 // Reads a whole float dataset converted to native float.
 std::vector<float> read_floats(hid_t loc, const std::string& name, const std::string& what);
 
-// Closes `file` and renames tmp -> final atomically; throws RunError.
+// The error with its message prefixed by `file` unless it names the file already.
+RunError in_file(const RunError& e, const std::string& file);
+
+// Flushes and closes `file`, syncs it to disk, verifies it (verify) and renames tmp -> final
+// atomically; throws RunError with the cause (the system's error text) on any failure.
 void commit(Handle& file, const std::string& tmp, const std::string& final_path);
 
 }  // namespace multizoom::h5

@@ -42,12 +42,16 @@ void read_units(hid_t f, SnapshotInfo& info, const std::string& file) {
     h5::Handle g = h5::open_group(f, group);
     if (!h5::has_attribute(g.get(), "UnitLength_in_cm")) continue;
     const std::string what = fmt::format("{}: /{}", file, group);
-    const double l = h5::read_attr_doubles(g.get(), "UnitLength_in_cm", what).at(0);
-    const double m = h5::read_attr_doubles(g.get(), "UnitMass_in_g", what).at(0);
-    const double v = h5::read_attr_doubles(g.get(), "UnitVelocity_in_cm_per_s", what).at(0);
+    const double l = h5::read_attr_double(g.get(), "UnitLength_in_cm", what);
+    const double m = h5::read_attr_double(g.get(), "UnitMass_in_g", what);
+    const double v = h5::read_attr_double(g.get(), "UnitVelocity_in_cm_per_s", what);
+    for (const auto& [name, x] : {std::pair{"UnitLength_in_cm", l}, std::pair{"UnitMass_in_g", m},
+                                  std::pair{"UnitVelocity_in_cm_per_s", v}})
+      if (!std::isfinite(x) || !(x > 0))
+        throw InputError(fmt::format("{}/{}: {} must be a finite positive number", what, name, x));
     info.units = Units::from_cgs(l, m, v);
     if (h5::has_attribute(g.get(), "GravityConstantInternal")) {
-      const double g_int = h5::read_attr_doubles(g.get(), "GravityConstantInternal", what).at(0);
+      const double g_int = h5::read_attr_double(g.get(), "GravityConstantInternal", what);
       // GADGET-4 writes 0 when G is derived; multizoom writes the G actually used.
       if (g_int > 0 && std::abs(g_int / info.units.G - 1.0) > 1e-3)
         info.units = Units::idealised(g_int);
@@ -96,9 +100,11 @@ Snapshot read_snapshot(const std::filesystem::path& path) {
                       "= {}",
                       file, t, ntotal[t], npart[t]));
   if (h5::has_attribute(header.get(), "Time"))
-    info.time = h5::read_attr_doubles(header.get(), "Time", file + ": /Header").at(0);
+    info.time = h5::read_attr_double(header.get(), "Time", file + ": /Header");
+  if (!std::isfinite(info.time))
+    throw InputError(fmt::format("{}: /Header/Time {} is not finite", file, info.time));
   if (h5::has_attribute(header.get(), "Redshift"))
-    info.redshift = h5::read_attr_doubles(header.get(), "Redshift", file + ": /Header").at(0);
+    info.redshift = h5::read_attr_double(header.get(), "Redshift", file + ": /Header");
   if (h5::has_attribute(header.get(), "BoxSize")) {
     const auto b = h5::read_attr_doubles(header.get(), "BoxSize", file + ": /Header");
     if (b.size() == 1)
@@ -296,6 +302,10 @@ void write_atomically(const std::filesystem::path& file, Body body) {
     h5::Handle f = h5::create(tmp);
     body(f.get());
     h5::commit(f, tmp, final_path);
+  } catch (const RunError& e) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw h5::in_file(e, tmp);
   } catch (...) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);

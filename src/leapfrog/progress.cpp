@@ -11,7 +11,9 @@
 namespace multizoom::leapfrog {
 
 Progress::Progress(long long total_steps)
-    : total_(std::max(1LL, total_steps)), tty_(isatty(STDERR_FILENO) == 1), start_(wall_seconds()),
+    : total_(std::max(1LL, total_steps)),
+      tty_(isatty(STDERR_FILENO) == 1),
+      start_(wall_seconds()),
       last_print_(start_) {
   next_plain_ = std::max(1LL, total_ / 10);
 }

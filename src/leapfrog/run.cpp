@@ -8,6 +8,7 @@
 
 #include "multizoom/core/error.hpp"
 #include "multizoom/core/morton.hpp"
+#include "multizoom/core/output_lock.hpp"
 #include "multizoom/core/parallel.hpp"
 #include "multizoom/core/timers.hpp"
 #include "multizoom/cosmology/comoving.hpp"
@@ -94,8 +95,8 @@ struct Context {
   double step_limit = INFINITY;       // adaptive step limit of the last force computation
   std::vector<double> keep_vx, keep_vy, keep_vz, keep_u;  // see compute_forces
   std::optional<cosmology::Background> bg;  // comoving integration (velocities hold p = a^2 dx/dt)
-  std::unique_ptr<ZoomDriver> zoom;  // record / replay of a zoom region (null when neither)
-  double force_time = 0;             // the time of the next force computation (tidal replay)
+  std::unique_ptr<ZoomDriver> zoom;         // record / replay of a zoom region (null when neither)
+  double force_time = 0;                    // the time of the next force computation (tidal replay)
   // The scale factor at cosmic time t (comoving runs), from a_begin without accumulation.
   double a_of(double t) const {
     return bg->advance(c.cosmology.a_begin(), std::max(0.0, t - c.t_begin));
@@ -185,8 +186,10 @@ void compute_forces(Context& ctx, Particles& p, const Prediction& pred = {}) {
 }
 
 // v += h a_grav, then (hydro) v += hk a_hydro and u += he du/dt: one h for all outside comoving
-// runs; in comoving runs the kick, hydro kick and entropic-energy (int dt / a^2) factors.
-void kick(Particles& p, double h, double hk, double he, bool hydro) {
+// runs; in comoving runs the kick, hydro kick and entropic-energy (int dt / a^2) factors. Returns
+// the energy sum m (0 - u) that clamping negative energies at zero creates (in the run's
+// variables), summed per thread in a fixed order so that it is deterministic.
+double kick(Particles& p, double h, double hk, double he, bool hydro) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for simd schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
@@ -194,14 +197,71 @@ void kick(Particles& p, double h, double hk, double he, bool hydro) {
     p.vy[i] += h * p.ay[i];
     p.vz[i] += h * p.az[i];
   }
-  if (!hydro) return;
-#pragma omp parallel for simd schedule(static) if (n > kParallelThreshold)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    p.vx[i] += hk * p.hax[i];
-    p.vy[i] += hk * p.hay[i];
-    p.vz[i] += hk * p.haz[i];
-    p.u[i] = std::max(0.0, p.u[i] + he * p.dudt[i]);
+  if (!hydro) return 0.0;
+  const int nt = n > kParallelThreshold ? omp_get_max_threads() : 1;
+  std::vector<double> created(static_cast<std::size_t>(nt), 0.0);
+#pragma omp parallel num_threads(nt)
+  {
+    double mine = 0.0;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      p.vx[i] += hk * p.hax[i];
+      p.vy[i] += hk * p.hay[i];
+      p.vz[i] += hk * p.haz[i];
+      const double u = p.u[i] + he * p.dudt[i];
+      mine += u < 0 ? -p.mass[i] * u : 0.0;
+      p.u[i] = u < 0 ? 0.0 : u;
+    }
+    created[static_cast<std::size_t>(omp_get_thread_num())] = mine;
   }
+  double sum = 0.0;
+  for (double c : created) sum += c;
+  return sum;
+}
+
+// The first particle (lowest index) with a non-finite position, velocity, acceleration or (gas)
+// internal energy, and the field; nullopt when all are finite. One pass, cheap beside the forces.
+std::optional<std::pair<std::size_t, const char*>> first_non_finite(const Particles& p,
+                                                                    bool hydro) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  std::ptrdiff_t first = n;
+#pragma omp parallel for schedule(static) reduction(min : first) if (n > kParallelThreshold)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    // Each field times zero is 0 when finite, NaN otherwise (inf * 0 = NaN): the sum is 0 exactly
+    // when every field is finite.
+    double z = 0.0 * p.x[i] + 0.0 * p.y[i] + 0.0 * p.z[i] + 0.0 * p.vx[i] + 0.0 * p.vy[i] +
+               0.0 * p.vz[i] + 0.0 * p.ax[i] + 0.0 * p.ay[i] + 0.0 * p.az[i];
+    if (hydro) z += 0.0 * p.u[i] + 0.0 * p.hax[i] + 0.0 * p.hay[i] + 0.0 * p.haz[i];
+    if (z != 0.0 && i < first) first = i;
+  }
+  if (first == n) return std::nullopt;
+  const std::size_t i = static_cast<std::size_t>(first);
+  const std::pair<const char*, double> fields[] = {
+      {"position x", p.x[i]},           {"position y", p.y[i]},
+      {"position z", p.z[i]},           {"velocity x", p.vx[i]},
+      {"velocity y", p.vy[i]},          {"velocity z", p.vz[i]},
+      {"acceleration x", p.ax[i]},      {"acceleration y", p.ay[i]},
+      {"acceleration z", p.az[i]},      {"internal energy", p.u[i]},
+      {"SPH acceleration x", p.hax[i]}, {"SPH acceleration y", p.hay[i]},
+      {"SPH acceleration z", p.haz[i]}};
+  for (const auto& [name, v] : fields)
+    if (!std::isfinite(v)) return std::make_pair(i, name);
+  return std::make_pair(i, "a field");
+}
+
+// Stops the run (RunError) when a particle's state is not finite, naming the step, the particle
+// and the field; nothing non-finite is then ever written.
+void check_finite(const Particles& p, bool hydro, std::uint64_t step, double time,
+                  const std::filesystem::path& last_ckpt) {
+  const auto bad = first_non_finite(p, hydro);
+  if (!bad) return;
+  const std::size_t i = bad->first;
+  throw RunError(fmt::format(
+      "step {} (time {}): particle ID {} (type {}) has a non-finite {} ({}, {}, {} / {}, {}, {}); "
+      "the run is unstable (time step too long, zero softening of coincident particles, or "
+      "overflowing values). Nothing non-finite was written; the last good checkpoint is {}",
+      step, time, p.id[i], p.type[i], bad->second, p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i],
+      p.vz[i], last_ckpt.empty() ? std::string("none (none written yet)") : last_ckpt.string()));
 }
 
 void drift(Particles& p, double h, const std::array<double, 3>& box, bool periodic) {
@@ -285,9 +345,27 @@ void prune_checkpoints(const std::filesystem::path& dir, std::int64_t keep) {
     std::filesystem::remove(found[i], ec);
 }
 
+// Sets (or adds) a named counter of the checkpoint state.
+void set_counter(io::RunState& s, const std::string& name, double v) {
+  for (auto& [k, x] : s.counters)
+    if (k == name) {
+      x = v;
+      return;
+    }
+  s.counters.emplace_back(name, v);
+}
+
+// A named counter of a checkpoint state, or `dflt` when the checkpoint has none.
+double get_counter(const io::RunState& s, const std::string& name, double dflt) {
+  for (const auto& [k, x] : s.counters)
+    if (k == name) return x;
+  return dflt;
+}
+
 }  // namespace
 
-long long run(const RunConfig& c, const std::optional<std::filesystem::path>& restart) {
+long long run(const RunConfig& c, const std::optional<std::filesystem::path>& restart,
+              bool output_locked) {
   const double wall0 = wall_seconds();
   Context ctx(c);
   const int threads = omp_get_max_threads();
@@ -324,23 +402,22 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
           fmt::format("{}: hydro.balsara: the Balsara switch is not available in comoving "
                       "runs (cosmology.enabled) yet",
                       c.origin));
-    if (ctx.hydro && ctx.ghosts.size() > 0)
-      throw InputError(
-          fmt::format("{}: ghosts.file: SPH ghosts are not available in comoving runs "
-                      "(cosmology.enabled) yet",
-                      c.origin));
     ctx.bg.emplace(c.cosmology.densities);
     if (!restarted) {
       // GADGET's snapshot velocities u = sqrt(a) dx/dt to the momenta p = a^2 dx/dt = a^1.5 u;
       // with SPH, the physical internal energy u to the entropic energy u~ = a^(3 (gamma - 1)) u.
+      // Ghosts from ghosts.file are in the snapshot convention too (comoving positions,
+      // densities and smoothing lengths; GADGET velocities; physical u).
       const double a0 = c.cosmology.a_begin();
       const double f = std::pow(a0, 1.5);
-      for (auto* v : {&p.vx, &p.vy, &p.vz})
-        for (double& x : *v) x *= f;
-      if (ctx.hydro)
-        for (std::size_t i = 0; i < p.size(); ++i)
-          if (p.type[i] == static_cast<std::uint8_t>(Species::Gas))
-            p.u[i] = cosmology::entropic_energy(p.u[i], a0, c.hydro.forces.gamma);
+      for (Particles* set : {&p, &ctx.ghosts}) {
+        for (auto* v : {&set->vx, &set->vy, &set->vz})
+          for (double& x : *v) x *= f;
+        if (ctx.hydro)
+          for (std::size_t i = 0; i < set->size(); ++i)
+            if (set->type[i] == static_cast<std::uint8_t>(Species::Gas))
+              set->u[i] = cosmology::entropic_energy(set->u[i], a0, c.hydro.forces.gamma);
+      }
     }
   }
   gravity::Params gp = c.gravity;
@@ -356,6 +433,19 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
   if (ec)
     throw RunError(
         fmt::format("{}: cannot create output folder: {}", c.out_dir.string(), ec.message()));
+  // One run per output folder: taken before anything is written into it.
+  std::optional<OutputLock> lock;
+  if (!output_locked) lock.emplace(c.out_dir);
+  // The newest complete checkpoint, named when the run stops on an error.
+  std::filesystem::path last_ckpt = restarted ? *restart : std::filesystem::path{};
+  // Thermal energy created by clamping negative internal energies (timeline column E_clamp).
+  double e_clamp = get_counter(state, "energy_clamped", 0.0);
+  // Energy conservation check (runs without energy sources): the reference energy and its scale.
+  const bool conservative =
+      !ctx.bg && !c.replay.enabled && ctx.ghosts.size() == 0 && c.energy_warning > 0;
+  double e_ref = get_counter(state, "energy_reference", NAN);
+  double e_scale = get_counter(state, "energy_scale", NAN);
+  bool energy_warned = false;
   config::write_yaml(c.used, c.out_dir / "used_parameters.yaml");
   YAML::Emitter em;
   em << c.used;
@@ -406,6 +496,7 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
     Prediction start;
     if (ctx.bg) start.a = c.cosmology.a_begin();
     compute_forces(ctx, p, start);
+    check_finite(p, ctx.hydro, state.step, state.time, last_ckpt);
     if (ctx.zoom) {
       ScopedPhase t(ctx.timers, "zoom record");
       ctx.zoom->record_initial(state.time, p);
@@ -420,10 +511,41 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
     ScopedPhase t(ctx.timers, "diagnostics");
     // Comoving runs: the time column is the scale factor (the contract), the energies those of
     // the comoving variables (p as velocities).
-    timeline.row(state.step, ctx.bg ? ctx.a_of(state.time) : state.time, dt_used, diagnostics(p),
-                 wall_now());
+    const Diagnostics d = diagnostics(p);
+    const double e = d.e_total();
+    if (!std::isfinite(e))
+      throw RunError(fmt::format(
+          "step {} (time {}): the total energy is not finite (E_kin {}, E_pot {}, E_therm {}): "
+          "overflowing values; nothing non-finite was written; the last good checkpoint is {}",
+          state.step, state.time, d.e_kin, d.e_pot, d.e_therm,
+          last_ckpt.empty() ? std::string("none (none written yet)") : last_ckpt.string()));
+    if (conservative) {
+      if (std::isnan(e_ref)) {
+        e_ref = e;
+        // |E0|, or the sum of the parts' magnitudes when they cancel (E0 near 0).
+        e_scale = std::max(std::abs(e), 1e-3 * (d.e_kin + std::abs(d.e_pot) + d.e_therm));
+      }
+      const double drift = std::abs(e - e_ref) / e_scale;
+      if (!energy_warned && e_scale > 0 && drift > c.energy_warning) {
+        energy_warned = true;
+        std::fprintf(stderr,
+                     "warning: step %llu (time %g): the total energy has drifted by %.3g of its "
+                     "initial value (diagnostics.energy_warning = %g): the time step or the "
+                     "softening may be too coarse for this system\n",
+                     static_cast<unsigned long long>(state.step), state.time, drift,
+                     c.energy_warning);
+      }
+    }
+    timeline.row(state.step, ctx.bg ? ctx.a_of(state.time) : state.time, dt_used, d, wall_now(),
+                 e_clamp);
   };
-  auto write_due_snapshots = [&]() {
+  // Output writes name the last good checkpoint when they fail (a full disk).
+  auto named_failure = [&](const RunError& e) {
+    return RunError(fmt::format(
+        "{}\n  nothing was committed under the final name; the last good checkpoint is {}",
+        e.what(), last_ckpt.empty() ? std::string("none (none written yet)") : last_ckpt.string()));
+  };
+  auto write_due_snapshots_unchecked = [&]() {
     // Outputs due now that have not been written yet (state.next_output tracks them).
     std::size_t i = state.next_output;
     while (grid.output_due(i, state.time)) {
@@ -452,14 +574,32 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
     }
     state.next_output = i;
   };
+  auto write_due_snapshots = [&]() {
+    try {
+      write_due_snapshots_unchecked();
+    } catch (const RunError& e) {
+      throw named_failure(e);
+    }
+  };
   auto checkpoint = [&]() {
     ScopedPhase t(ctx.timers, "checkpoints");
-    timeline.flush();
-    state.wall_s = wall_now();
-    state.step_limit = ctx.step_limit;
-    if (ctx.zoom) ctx.zoom->before_checkpoint(state);
-    io::write_checkpoint(c.out_dir / "checkpoints" / io::checkpoint_name(state.step), p, state,
-                         ctx.ghosts);
+    const auto file = c.out_dir / "checkpoints" / io::checkpoint_name(state.step);
+    try {
+      timeline.flush();
+      state.wall_s = wall_now();
+      state.step_limit = ctx.step_limit;
+      if (ctx.zoom) ctx.zoom->before_checkpoint(state);
+      set_counter(state, "energy_clamped", e_clamp);
+      if (!std::isnan(e_ref)) {
+        set_counter(state, "energy_reference", e_ref);
+        set_counter(state, "energy_scale", e_scale);
+      }
+      io::write_checkpoint(file, p, state, ctx.ghosts);
+    } catch (const RunError& e) {
+      throw named_failure(e);
+    }
+    last_ckpt = file;
+    // Older checkpoints go only once the new one is complete and verified.
     prune_checkpoints(c.out_dir / "checkpoints", c.checkpoint_keep);
   };
 
@@ -499,23 +639,32 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
     }
     {
       ScopedPhase t(ctx.timers, "kick/drift");
-      kick(p, k0, hk0, e0, ctx.hydro);
+      e_clamp += kick(p, k0, hk0, e0, ctx.hydro);
       drift(p, dr, ctx.box, c.periodic);
-      drift(ctx.ghosts, h, ctx.box, c.periodic);
+      // Ghosts carry velocities in the particles' convention (momenta in comoving runs): the
+      // same drift factor.
+      drift(ctx.ghosts, dr, ctx.box, c.periodic);
     }
     if (ctx.zoom) {
       ScopedPhase t(ctx.timers, "zoom replay");
       ctx.zoom->after_drift(p);
     }
     ctx.force_time = t_next;
-    compute_forces(ctx, p, pred);
+    try {
+      compute_forces(ctx, p, pred);
+    } catch (const RunError& e) {
+      throw RunError(fmt::format(
+          "{}\n  (step {}, time {}); the last good checkpoint is {}", e.what(), state.step + 1,
+          t_next, last_ckpt.empty() ? std::string("none (none written yet)") : last_ckpt.string()));
+    }
     {
       ScopedPhase t(ctx.timers, "kick/drift");
-      kick(p, k1, hk1, e1, ctx.hydro);
+      e_clamp += kick(p, k1, hk1, e1, ctx.hydro);
     }
     state.time = t_next;
     ++state.step;
     ++steps;
+    check_finite(p, ctx.hydro, state.step, state.time, last_ckpt);
     if (ctx.zoom) {
       ScopedPhase t(ctx.timers, "zoom record");
       ctx.zoom->after_step(state.step, state.time, p, ctx.ghosts);

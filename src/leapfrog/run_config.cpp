@@ -26,6 +26,26 @@ std::filesystem::path resolve(const std::filesystem::path& base, const std::stri
 
 }  // namespace
 
+void check_time_grid(double t_begin, double t_end, double dt, const std::string& origin) {
+  if (!std::isfinite(t_begin) || !std::isfinite(t_end) || !std::isfinite(dt) || !(dt > 0))
+    throw InputError(fmt::format("{}: time: begin {}, end {} and dt {} must be finite, dt > 0",
+                                 origin, t_begin, t_end, dt));
+  // A step must move the time by many units in the last place: below that, t + dt rounds to t
+  // (or nearly) and the run would never end.
+  const double scale = std::max(std::abs(t_begin), std::abs(t_end));
+  if (!(dt >= kMinStepFraction * scale))
+    throw InputError(fmt::format(
+        "{}: time.dt = {} is too small for times up to {}: t + dt would round to t (or within "
+        "{:g} of it) in double precision; shift time.begin towards 0 or take a longer step",
+        origin, dt, scale, kMinStepFraction));
+  const double steps = (t_end - t_begin) / dt;
+  if (!(steps <= kMaxSteps))
+    throw InputError(
+        fmt::format("{}: time.dt = {}: (time.end - time.begin) / dt = {:.3g} steps, "
+                    "more than the {:.3g} a run may take",
+                    origin, dt, steps, kMaxSteps));
+}
+
 config::Schema run_schema() {
   config::Schema s;
   s.add({"ics",
@@ -82,6 +102,11 @@ config::Schema run_schema() {
           key("every_seconds", Kind::Double, "0.0",
               "wall-clock seconds between checkpoints (0: off)", 0.0),
           key("keep", Kind::Int, "2", "number of newest checkpoints kept", 1.0)}});
+  s.add({"diagnostics",
+         {key("energy_warning", Kind::Double, "0.01",
+              "warn once when |E - E0| / |E0| exceeds this in a run without energy sources "
+              "(no comoving integration, replay or ghosts); 0: off",
+              0.0)}});
   s.add({"",
          {key("threads", Kind::Int, "0", "OpenMP threads (0: OMP_NUM_THREADS or all cores)", 0.0,
               4096.0)}});
@@ -186,6 +211,7 @@ RunConfig parse_run_config(const YAML::Node& root, const std::string& origin,
   if (!(c.t_end > c.t_begin))
     throw InputError(fmt::format("{}: time.end ({}) must be greater than time.begin ({})", origin,
                                  c.t_end, c.t_begin));
+  check_time_grid(c.t_begin, c.t_end, c.dt, origin);
 
   c.out_dir = resolve(base_dir, used["output"]["dir"].as<std::string>());
   used["output"]["dir"] = c.out_dir.string();
@@ -233,14 +259,16 @@ RunConfig parse_run_config(const YAML::Node& root, const std::string& origin,
   c.checkpoint_seconds = used["checkpoint"]["every_seconds"].as<double>();
   c.checkpoint_keep = used["checkpoint"]["keep"].as<std::int64_t>();
   c.threads = used["threads"].as<std::int64_t>();
+  c.energy_warning = used["diagnostics"]["energy_warning"].as<double>();
   c.record = zoom::parse_record(used["record"], origin);
   c.replay = zoom::parse_replay(used["replay"], origin, base_dir);
   if (c.replay.enabled) {
     used["replay"]["dir"] = c.replay.dir.string();
     if (c.courant > 0)
-      throw InputError(fmt::format("{}: time.courant: adaptive steps are not available with "
-                                   "replay (the steps must meet the parent's record times)",
-                                   origin));
+      throw InputError(
+          fmt::format("{}: time.courant: adaptive steps are not available with "
+                      "replay (the steps must meet the parent's record times)",
+                      origin));
   }
 
   if (c.periodic && c.gravity.enabled) {

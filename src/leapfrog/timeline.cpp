@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -14,10 +16,10 @@ namespace multizoom::leapfrog {
 
 namespace {
 constexpr const char* kHeader =
-    "step,time,dt,E_kin,E_pot,E_therm,E_total,p_x,p_y,p_z,wall_s,sum_m_abs_v\n";
+    "step,time,dt,E_kin,E_pot,E_therm,E_total,p_x,p_y,p_z,wall_s,sum_m_abs_v,E_clamp\n";
 }
 
-Timeline::Timeline(const std::filesystem::path& file, long long restart_step) {
+Timeline::Timeline(const std::filesystem::path& file, long long restart_step) : file_(file) {
   std::vector<std::string> kept;
   if (restart_step >= 0) {
     std::ifstream in(file);
@@ -42,10 +44,16 @@ Timeline::Timeline(const std::filesystem::path& file, long long restart_step) {
   if (!t) throw RunError(fmt::format("{}: cannot write", tmp));
   std::fputs(kHeader, t);
   for (const auto& l : kept) std::fprintf(t, "%s\n", l.c_str());
-  if (std::fclose(t) != 0) throw RunError(fmt::format("{}: write failed", tmp));
+  if (std::ferror(t) | std::fclose(t)) {
+    const std::string cause = std::strerror(errno);
+    std::error_code rm;
+    std::filesystem::remove(tmp, rm);
+    throw RunError(fmt::format("{}: write failed: {}", tmp, cause));
+  }
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
-  if (ec) throw RunError(fmt::format("{}: cannot rename to {}: {}", tmp, file.string(), ec.message()));
+  if (ec)
+    throw RunError(fmt::format("{}: cannot rename to {}: {}", tmp, file.string(), ec.message()));
   f_ = std::fopen(file.c_str(), "a");
   if (!f_) throw RunError(fmt::format("{}: cannot append", file.string()));
 }
@@ -54,12 +62,17 @@ Timeline::~Timeline() {
   if (f_) std::fclose(f_);
 }
 
-void Timeline::row(std::uint64_t step, double time, double dt, const Diagnostics& d, double wall_s) {
-  std::fprintf(f_, "%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.6f,%.17g\n",
+void Timeline::row(std::uint64_t step, double time, double dt, const Diagnostics& d, double wall_s,
+                   double e_clamp) {
+  std::fprintf(f_, "%llu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.6f,%.17g,%.17g\n",
                static_cast<unsigned long long>(step), time, dt, d.e_kin, d.e_pot, d.e_therm,
-               d.e_total(), d.momentum[0], d.momentum[1], d.momentum[2], wall_s, d.abs_momentum);
+               d.e_total(), d.momentum[0], d.momentum[1], d.momentum[2], wall_s, d.abs_momentum,
+               e_clamp);
 }
 
-void Timeline::flush() { std::fflush(f_); }
+void Timeline::flush() {
+  if (std::fflush(f_) != 0 || std::ferror(f_))
+    throw RunError(fmt::format("{}: write failed: {}", file_.string(), std::strerror(errno)));
+}
 
 }  // namespace multizoom::leapfrog

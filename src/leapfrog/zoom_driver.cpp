@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "multizoom/core/error.hpp"
+#include "multizoom/cosmology/background.hpp"
 
 namespace multizoom::leapfrog {
 
@@ -44,6 +45,16 @@ ZoomDriver::ZoomDriver(const RunConfig& c, const gravity::Solver& solver,
     zoom::ReplayParams rp = c.replay;
     if (!c.hydro.enabled) rp.outflow_margin = 0;  // the margin is for SPH (docs/multizoom.md)
     replay_ = std::make_unique<zoom::Replay>(rp, gp);
+    if (c.cosmology.enabled) {
+      // Velocities are momenta p = a^2 dx/dt: sources drift by int dt / a^2, as the particles.
+      auto bg = std::make_shared<cosmology::Background>(c.cosmology.densities);
+      const double a0 = c.cosmology.a_begin(), t0 = c.t_begin;
+      replay_->set_drift([bg, a0, t0](double ta, double tb) {
+        const double aa = bg->advance(a0, std::max(0.0, ta - t0));
+        const double ab = bg->advance(a0, std::max(0.0, tb - t0));
+        return ta <= tb ? bg->drift_factor(aa, ab) : -bg->drift_factor(ab, aa);
+      });
+    }
     const auto& h = replay_->header();
     const auto& t = replay_->times();
     const double tol = 1e-9 * std::max(1.0, std::abs(c.t_begin));
@@ -85,6 +96,15 @@ ZoomDriver::ZoomDriver(const RunConfig& c, const gravity::Solver& solver,
     Periodicity per;
     if (c.periodic) per.box = box;
     const zoom::Region region = zoom::Region::centred(c.record.center, c.record.size);
+    // An isolated parent with a known box (box.size or the ICs' BoxSize): the region inside it,
+    // as in periodic boxes (the recorder checks those).
+    for (int d = 0; d < 3; ++d)
+      if (!c.periodic && box[d] > 0 &&
+          (region.lo[d] < 0 || region.lo[d] + region.size > box[d] * (1 + 1e-12)))
+        throw InputError(fmt::format(
+            "{}: record.center, record.size: the region [{}, {}] along {} must lie inside the "
+            "box [0, {}]",
+            c.origin, region.lo[d], region.lo[d] + region.size, "xyz"[d], box[d]));
     h.mean_density =
         replay_ ? replay_->header().mean_density : mean_density(p, box, c.periodic, &region);
     try {

@@ -338,7 +338,6 @@ void build_octree(Octree& t, const double* px, const double* py, const double* p
     t.cy[i] = Y;
     t.cz[i] = Z;
     t.quad[i] = Q;
-    for (int k = 0; k < 6; ++k) t.quadf[i][k] = static_cast<float>(Q[k]);
     t.trace2[i] = T;
     const double ddx = X - t.gx[i], ddy = Y - t.gy[i], ddz = Z - t.gz[i];
     t.delta[i] = std::sqrt(ddx * ddx + ddy * ddy + ddz * ddz);
@@ -351,6 +350,13 @@ void build_octree(Octree& t, const double* px, const double* py, const double* p
   }
   for (std::size_t i = top.size(); i-- > 0;)
     if (top.first_child[i] >= 0) moments(i);
+  if (!with_moments || total == 0) return;
+  // Single-precision quadrupoles in the root's units (mass[0] size^2): finite in any unit system.
+  const double qscale = t.mass[0] > 0 && size > 0 ? 1.0 / (t.mass[0] * size * size) : 1.0;
+  const std::ptrdiff_t nt = static_cast<std::ptrdiff_t>(total);
+#pragma omp parallel for schedule(static) if (nt > kParallelThreshold)
+  for (std::ptrdiff_t i = 0; i < nt; ++i)
+    for (int k = 0; k < 6; ++k) t.quadf[i][k] = static_cast<float>(t.quad[i][k] * qscale);
 }
 
 }  // namespace multizoom

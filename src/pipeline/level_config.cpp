@@ -117,6 +117,10 @@ Level parse_level(const YAML::Node& e, std::size_t k, const fs::path& base,
     }
     L.ics = IcSource::FromParent;
     if (e["ics"]) {
+      if (!e["ics"].IsScalar())
+        throw InputError(fmt::format(
+            "{}.ics: expected from_parent or the path of an HDF5 file, got a {} (line {})", where,
+            e["ics"].IsMap() ? "mapping" : "list", e["ics"].Mark().line + 1));
       const std::string s = e["ics"].as<std::string>();
       if (s != "from_parent") {
         L.ics = IcSource::File;
@@ -217,12 +221,23 @@ leapfrog::RunConfig level_config(const Pipeline& pl, std::size_t k,
       set2(tree, path[0], path[1], value);
   }
   // Paths made absolute, so that the generated file works from the output folder.
+  auto path_value = [&](const char* sec, const char* key) {
+    const YAML::Node v = tree[sec][key];
+    if (!v.IsScalar() || v.Scalar().empty())
+      throw InputError(fmt::format("{}: {}.{}: expected a path (a string), got a {} (line {})",
+                                   L.config.string(), sec, key,
+                                   v.IsMap()        ? "mapping"
+                                   : v.IsSequence() ? "list"
+                                                    : "null",
+                                   v.Mark().line + 1));
+    return v.Scalar();
+  };
   const fs::path out_dir =
-      resolve(base, has2(tree, "output", "dir") ? tree["output"]["dir"].as<std::string>() : "out");
+      resolve(base, has2(tree, "output", "dir") ? path_value("output", "dir") : "out");
   set2(tree, "output", "dir", YAML::Node(out_dir.string()));
   for (const auto& [sec, key] : {std::pair{"ics", "file"}, {"ghosts", "file"}, {"replay", "dir"}})
     if (has2(tree, sec, key))
-      set2(tree, sec, key, YAML::Node(resolve(base, tree[sec][key].as<std::string>()).string()));
+      set2(tree, sec, key, YAML::Node(resolve(base, path_value(sec, key)).string()));
 
   if (k + 1 < pl.levels.size()) {
     const Level& next = pl.levels[k + 1];

@@ -11,6 +11,7 @@
 
 #include "multizoom/config/schema.hpp"
 #include "multizoom/core/error.hpp"
+#include "multizoom/core/output_lock.hpp"
 #include "multizoom/io/checkpoint.hpp"
 #include "multizoom/io/snapshot.hpp"
 #include "multizoom/leapfrog/run.hpp"
@@ -159,9 +160,11 @@ std::vector<LevelSummary> run_pipeline(const Pipeline& pl, long long threads) {
       continue;
     }
     rerun_rest = true;  // the levels after this one replay what it records
+    fs::create_directories(c.out_dir);
+    // One process per level folder, held from the child ICs to the done file.
+    const OutputLock lock(c.out_dir);
     std::error_code ec;
     fs::remove(done, ec);
-    fs::create_directories(c.out_dir);
     config::write_yaml(c.used, c.out_dir / kLevelYaml);
     std::optional<fs::path> ckpt;
     if (has_checkpoint(c.out_dir)) ckpt = io::resolve_checkpoint(c.out_dir);
@@ -173,7 +176,7 @@ std::vector<LevelSummary> run_pipeline(const Pipeline& pl, long long threads) {
     const long long n_threads = threads > 0 ? threads : c.threads;
     if (n_threads > 0) omp_set_num_threads(static_cast<int>(n_threads));
     const auto t0 = std::chrono::steady_clock::now();
-    leapfrog::run(c, ckpt);
+    leapfrog::run(c, ckpt, true);
     s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     s.status = ckpt ? "resumed" : "ran";
     if (!read_zoom_csv(c.out_dir / "zoom.csv", s)) {

@@ -28,9 +28,10 @@ config::Section hydro_schema() {
        key("max_iterations", Kind::Int, "60", "bound on the smoothing-length iterations", 1, 1000),
        key("balsara", Kind::Bool, "false",
            "Balsara (1995) switch: less viscosity in shear flows (off: the paper's scheme)"),
-       key("energy_equation", Kind::String, "symmetric",
-           "symmetric (1/2 (P_i/rho_i^2 + P_j/rho_j^2)) or asymmetric (P_i/rho_i^2: blasts into "
-           "cold gas)")}};
+       key("energy_equation", Kind::String, "asymmetric",
+           "asymmetric (P_i/rho_i^2, the default: conserves energy in blasts into cold gas) or "
+           "symmetric (1/2 (P_i/rho_i^2 + P_j/rho_j^2): drives cold neighbours of hot particles "
+           "below u = 0, and the clamp at 0 creates energy; timeline column E_clamp)")}};
 }
 
 HydroParams parse_hydro(const YAML::Node& s, const std::string& origin) {

@@ -105,14 +105,27 @@ void Recorder::start(const Particles& p) {
 void Recorder::resume(std::uint64_t step, const Particles& p) {
   std::error_code ec;
   for (const auto& f : io::list_boundary_files(dir_)) {
-    std::vector<std::uint64_t> steps;
-    try {
-      io::read_boundary_header(f, &steps);
-    } catch (const InputError&) {
-      std::filesystem::remove(f, ec);  // unreadable: written after the checkpoint
+    // The name says which step the file starts at: later files were written after the
+    // checkpoint (complete or not) and are recorded again; earlier ones must be valid.
+    const std::string name = f.filename().string();
+    const std::string digits = name.substr(9, name.size() - 9 - 5);  // boundary_<digits>.hdf5
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
+      throw InputError(
+          fmt::format("{}: not a boundary file name of this recording (expected "
+                      "boundary_<first step>.hdf5); move it out of {}",
+                      f.string(), dir_.string()));
+    if (std::stoull(digits) > step) {
+      std::filesystem::remove(f, ec);
       continue;
     }
-    if (steps.front() > step) std::filesystem::remove(f, ec);
+    try {
+      io::read_boundary_header(f);
+    } catch (const InputError& e) {
+      throw InputError(
+          fmt::format("{} (written before the checkpoint of step {}, so it must be "
+                      "readable; restore it or restart from an earlier checkpoint)",
+                      e.what(), step));
+    }
   }
   pending_.clear();
   pending_bytes_ = 0;

@@ -1,6 +1,7 @@
 #include "multizoom/zoom/replay.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +33,40 @@ void keep_if(Particles& p, Keep&& keep) {
   if (w != n) p.resize(w);
 }
 
+// The parent's configuration without what a restart of the same run may change (its end, outputs,
+// checkpoints, threads and diagnostics): equal for every file of one parent run.
+std::string parent_identity(const std::string& config_yaml) {
+  YAML::Node n;
+  try {
+    n = YAML::Load(config_yaml);
+  } catch (const YAML::Exception&) {
+    return config_yaml;
+  }
+  if (!n.IsMap()) return config_yaml;
+  for (const char* k : {"output", "checkpoint", "threads", "diagnostics"}) n.remove(k);
+  if (n["time"] && n["time"].IsMap()) n["time"].remove("end");
+  YAML::Emitter em;
+  em << n;
+  return em.c_str();
+}
+
+// What differs between the headers of two boundary files beyond region and grid (empty: none).
+std::string different_parent(const io::BoundaryHeader& a, const io::BoundaryHeader& b) {
+  if (a.units.G != b.units.G || a.units.length_in_cm != b.units.length_in_cm ||
+      a.units.mass_in_g != b.units.mass_in_g ||
+      a.units.velocity_in_cm_per_s != b.units.velocity_in_cm_per_s ||
+      a.units.physical != b.units.physical)
+    return "the parent's unit system or G";
+  if (a.comoving != b.comoving || a.periodic != b.periodic || a.box != b.box)
+    return "the parent's cosmology or box";
+  if (a.parent_dt != b.parent_dt || a.parent_softening != b.parent_softening ||
+      a.source_shell != b.source_shell || a.mean_density != b.mean_density)
+    return "the parent's time step, softening, source shell or mean density";
+  if (parent_identity(a.parent_config) != parent_identity(b.parent_config))
+    return "the parent's configuration";
+  return "";
+}
+
 }  // namespace
 
 Replay::~Replay() = default;
@@ -56,6 +91,11 @@ Replay::Replay(const ReplayParams& prm, const gravity::Params& gp) : prm_(prm) {
           fmt::format("{}: region or grid differs from {} (files of two recordings "
                       "in one folder?)",
                       files_[f].string(), files_[0].string()));
+    } else if (const std::string why = different_parent(h, header_); !why.empty()) {
+      throw InputError(
+          fmt::format("{}: {} differs from {} (files of two parent runs in one "
+                      "folder?)",
+                      files_[f].string(), why, files_[0].string()));
     }
     for (std::size_t i = 0; i < steps.size(); ++i) {
       if (!times_.empty() && (steps[i] != last_step + 1 || !(times[i] > times_.back())))
@@ -92,8 +132,8 @@ void Replay::add_external(double t, const double* x, const double* y, const doub
   k0 = k0 == 0 ? 0 : k0 - 1;
   const Particles& s = sources(k0);
   if (s.size() == 0) return;
-  // Positions drifted from the record at their recorded velocities.
-  const double dt = t - times_[k0];
+  // Positions drifted from the record at their recorded velocities (momenta in comoving runs).
+  const double dt = drift_ ? drift_(times_[k0], t) : t - times_[k0];
   sx_.resize(s.size());
   sy_.resize(s.size());
   sz_.resize(s.size());

@@ -1,7 +1,9 @@
 # Integration tests: Python scripts (Debian's numpy/h5py/yt via MULTIZOOM_PYTHON) that drive the
 # multizoom executable end to end. Each script gets the executable, the test data folder and its own
 # scratch folder (emptied first), then its own ARGS. Label `integration`; add `long` to any that takes
-# over ~60 s. Every script's docstring states what it checks and why its tolerances are what they are.
+# over ~60 s, and `regression` to those whose limits were calibrated on this code's own output (they
+# guard against change, not against an independent reference). Every script's docstring states what
+# it checks and why its tolerances are what they are.
 
 # OMP_WAIT_POLICY=passive: results do not depend on it, but with the default (spinning) policy a
 # 2-thread run on cores that other jobs also use (ctest -j, a shared machine) runs 10x slower or worse.
@@ -47,7 +49,8 @@ multizoom_integration_test(glass)
 # Issue 4's acceptance test (Sod tube, 18432 particles, ~42 s on two shared cores) and the same at
 # half the resolution (~13 s); test_sod.py's docstring gives the limits' reasons.
 multizoom_integration_test(sod ARGS 0.0078125 0.125 0.001 25 0.02 0.04 0.02 TIMEOUT 1500)
-multizoom_integration_test(sod_coarse SCRIPT sod ARGS 0.015625 0.25 0.002 12 0.026 0.052 0.028 TIMEOUT 600)
+multizoom_integration_test(sod_coarse SCRIPT sod ARGS 0.015625 0.25 0.002 12 0.026 0.052 0.028
+                           LABELS regression TIMEOUT 600)
 multizoom_integration_test(cosmo_ics)
 # Multi-level Zel'dovich ICs: three 32^3 levels, numpy checks (~20 s).
 multizoom_integration_test(cosmo_multilevel)
@@ -61,7 +64,7 @@ multizoom_integration_test(identity_zoom TIMEOUT 900)
 # `multizoom zoom`: two levels of a 12^3 tilted pancake, split ICs, summary, resume (~15 s).
 multizoom_integration_test(zoom_pipeline TIMEOUT 900)
 # A zoom of a static medium: no leak at the faces (~15 s).
-multizoom_integration_test(zoom_static TIMEOUT 900)
+multizoom_integration_test(zoom_static LABELS regression TIMEOUT 900)
 # Comoving SPH: adiabatic expansion of lattices (LCDM with dark matter, EdS), an EdS glass against
 # its static counterpart, restart bit for bit (~50 s).
 multizoom_integration_test(comoving_gas TIMEOUT 900)
@@ -76,7 +79,14 @@ multizoom_integration_test(pancake_zoom_acceptance SCRIPT pancake_zoom ARGS pape
 # ~2 min; Evrard 2e4 particles to t = 3: ~10-25 min on two shared Zen 1 cores, 82 s on Zen 5);
 # the quick variants (a 24^3 Sedov lattice; an Evrard sphere of fewer particles to t = 0.8) run in
 # the default set.
-multizoom_integration_test(sedov ARGS quick TIMEOUT 900)
+multizoom_integration_test(sedov ARGS quick LABELS regression TIMEOUT 900)
 multizoom_integration_test(sedov_acceptance SCRIPT sedov ARGS acceptance LABELS long TIMEOUT 3600)
-multizoom_integration_test(evrard ARGS quick TIMEOUT 900)
+# Issue 14: the blast on a 40^3 glass with the paper's 25 neighbours and the default energy equation.
+multizoom_integration_test(sedov_glass SCRIPT sedov ARGS glass LABELS long TIMEOUT 3600)
+multizoom_integration_test(evrard ARGS quick LABELS regression TIMEOUT 900)
 multizoom_integration_test(evrard_acceptance SCRIPT evrard ARGS acceptance LABELS long TIMEOUT 7200)
+# Issue 14: faults lose nothing (disk full), non-finite states stop the run, energy drift warns,
+# one run per output folder (~1 min).
+multizoom_integration_test(faults TIMEOUT 900)
+# Issue 14: the comoving twin of identity_zoom (16^3 dark matter, z = 45 to 4, ~50 s).
+multizoom_integration_test(identity_zoom_comoving TIMEOUT 900)

@@ -49,7 +49,16 @@ class Result:
                 f"--- stdout ---\n{self.out[-4000:]}\n--- stderr ---\n{self.err[-4000:]}")
 
 
-def run(cmd, cwd=None, timeout=600, env=None, quiet=False):
+def limit_memory(gib):
+    """A preexec_fn for run(): caps the child's address space at gib GiB (RLIMIT_AS), so that a
+    test of a memory check cannot take the machine's memory when the check fails."""
+    def pre():
+        import resource
+        resource.setrlimit(resource.RLIMIT_AS, (gib << 30, gib << 30))
+    return pre
+
+
+def run(cmd, cwd=None, timeout=600, env=None, quiet=False, preexec=None):
     """Runs cmd (a list), returns a Result with text stdout/stderr and the wall time."""
     cmd = [str(c) for c in cmd]
     if not quiet:
@@ -59,7 +68,8 @@ def run(cmd, cwd=None, timeout=600, env=None, quiet=False):
         e.update(env)
     t0 = time.monotonic()
     try:
-        p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout, env=e)
+        p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, timeout=timeout, env=e,
+                           preexec_fn=preexec)
     except subprocess.TimeoutExpired as ex:
         raise TestFailure(f"timed out after {timeout} s: {' '.join(cmd)}\n"
                           f"stderr so far: {ex.stderr!r}") from None
@@ -121,6 +131,25 @@ def read_particles(path, ptype=1):
         d = {k: g[k][...] for k in g.keys()}
     order = np.argsort(d["ParticleIDs"], kind="stable")
     return {k: v[order] for k, v in d.items()}
+
+
+def positions_by_id(path, ptype):
+    """{ParticleID: position} of /PartType<ptype> of a snapshot."""
+    with h5py.File(path, "r") as f:
+        g = f[f"PartType{ptype}"]
+        return dict(zip(g["ParticleIDs"][:].tolist(), g["Coordinates"][:]))
+
+
+def zoom_position_difference(ref_dir, child_dir, snap, ptype):
+    """(median, 90th percentile, count) of |x_child - x_ref| in snapshot `snap` over the particles
+    of the child present in its first snapshot and in `snap` (the identity zoom tests)."""
+    p = positions_by_id(os.path.join(ref_dir, snap), ptype)
+    c0 = positions_by_id(os.path.join(child_dir, "snapshot_0000.hdf5"), ptype)
+    ce = positions_by_id(os.path.join(child_dir, snap), ptype)
+    ids = [i for i in c0 if i in ce]
+    check(len(ids) > 100, f"{child_dir}: only {len(ids)} particles stayed inside")
+    d = np.array([np.linalg.norm(ce[i] - p[i]) for i in ids])
+    return float(np.median(d)), float(np.percentile(d, 90)), len(ids)
 
 
 def header(path):

@@ -663,11 +663,6 @@ def body():
     def _(d):
         return ["run", comoving_config(d, hydro={"balsara": True})]
 
-    @case("comoving SPH with ghosts", ["run.yaml", "ghosts.file", "comoving"])
-    def _(d):
-        gas_ics(f"{d}/ghosts.hdf5")
-        return ["run", comoving_config(d, ghosts={"file": "ghosts.hdf5"})]
-
     @case("comoving run with Courant steps", ["run.yaml", "time.courant", "comoving"])
     def _(d):
         cfg = comoving_config(d)
@@ -675,12 +670,185 @@ def body():
         open(cfg, "w").write(cfg_text)
         return ["run", cfg]
 
+    # --- issue 14: configurations and time grids ---
+    @case("duplicate section", ["run.yaml", "'time'", "twice"])
+    def _(d):
+        return ["run", raw_config(d, VALID + "time: {end: 0.01, dt: 0.005}\n"
+                                             "time: {end: 0.02, dt: 0.005}\n")]
+
+    @case("duplicate key in a flow mapping", ["run.yaml", "gravity.softening", "twice"])
+    def _(d):
+        return ["run", raw_config(d, VALID + "time: {end: 0.01, dt: 0.005}\n"
+                                             "gravity: {softening: 0.05, softening: -1}\n")]
+
+    @case("non-scalar mapping key", ["run.yaml", "line 5", "key"])
+    def _(d):
+        return ["run", raw_config(d, VALID + "? [a, b]\n: 1\n")]
+
+    @case("output.dir is a list", ["run.yaml", "output.dir"])
+    def _(d):
+        return ["run", std_dir(d, run_config(output={"dir": ["a", "b"], "times": [0.01]}))]
+
+    @case("NUL inside a path", ["run.yaml", "ics.file", "NUL"])
+    def _(d):
+        return ["run", raw_config(d, 'ics: {file: "ics.hdf5\\0.txt"}\nunits: {G: 1.0}\n'
+                                     "time: {end: 0.01, dt: 0.005}\nthreads: 1\n")]
+
+    @case("config is a FIFO", ["run.yaml", "regular file"])
+    def _(d):
+        os.mkfifo(f"{d}/run.yaml")
+        return ["run", f"{d}/run.yaml"]
+
+    @case("t + dt == t at large t", ["run.yaml", "time.dt", "round"])
+    def _(d):
+        return ["run", std_dir(d, run_config(time={"begin": 1e20, "end": 1e20 + 1e6, "dt": 1.0},
+                                             output={"dir": "out"}))]
+
+    @case("dt = 1e-300", ["run.yaml", "time.dt"])
+    def _(d):
+        return ["run", std_dir(d, run_config(time={"begin": 0.0, "end": 0.01, "dt": 1e-300},
+                                             output={"dir": "out"}))]
+
+    # --- issue 14: HDF5 input read exactly ---
+    def edit_ics(d, edit):
+        shutil.copy(good_ics, f"{d}/ics.hdf5")
+        with h5py.File(f"{d}/ics.hdf5", "r+") as f:
+            edit(f)
+        c.write_config(f"{d}/run.yaml", run_config())
+        return ["run", f"{d}/run.yaml"]
+
+    @case("zero-length /Header/Time", ["ics.hdf5", "Time", "expected one"])
+    def _(d):
+        def edit(f):
+            del f["Header"].attrs["Time"]
+            f["Header"].attrs.create("Time", np.zeros(0))
+        return edit_ics(d, edit)
+
+    @case("negative int64 ParticleID", ["ics.hdf5", "ParticleIDs", "-5"])
+    def _(d):
+        def edit(f):
+            ids = f["PartType1/ParticleIDs"][...].astype(np.int64)
+            ids[3] = -5
+            del f["PartType1/ParticleIDs"]
+            f["PartType1/ParticleIDs"] = ids
+        return edit_ics(d, edit)
+
+    @case("NumPart of 64.7", ["ics.hdf5", "NumPart_ThisFile", "64.7"])
+    def _(d):
+        def edit(f):
+            f["Header"].attrs["NumPart_ThisFile"] = np.array([0, 64.7, 0, 0, 0, 0])
+        return edit_ics(d, edit)
+
+    @case("UnitLength_in_cm = 0", ["ics.hdf5", "UnitLength_in_cm"])
+    def _(d):
+        def edit(f):
+            u = f.create_group("Units")
+            u.attrs["UnitLength_in_cm"] = 0.0
+            u.attrs["UnitMass_in_g"] = 1.989e43
+            u.attrs["UnitVelocity_in_cm_per_s"] = 1e5
+        return edit_ics(d, edit)
+
+    @case("int8 Phase of -1", ["ics.hdf5", "Phase", "-1"])
+    def _(d):
+        gas_ics(f"{d}/ics.hdf5")
+        with h5py.File(f"{d}/ics.hdf5", "r+") as f:
+            ph = np.zeros(N, dtype=np.int8)
+            ph[7] = -1
+            f["PartType0/Phase"] = ph
+        c.write_config(f"{d}/run.yaml", run_config())
+        return ["run", f"{d}/run.yaml"]
+
+    @case("ICs are a FIFO", ["ics.hdf5", "regular file"])
+    def _(d):
+        os.mkfifo(f"{d}/ics.hdf5")
+        c.write_config(f"{d}/run.yaml", run_config())
+        return ["run", f"{d}/run.yaml"]
+
+    @case("info on a FIFO", ["pipe.hdf5", "regular file"])
+    def _(d):
+        os.mkfifo(f"{d}/pipe.hdf5")
+        return ["info", f"{d}/pipe.hdf5"]
+
+    @case("ic plummer larger than memory", ["plummer.n", "memory"])
+    def _(d):
+        c.write_config(f"{d}/ic.yaml", {"output": {"file": "out/ics.hdf5"},
+                                        "plummer": {"n": 2000000000000}})
+        return ["ic", "plummer", f"{d}/ic.yaml"]
+
+    # --- issue 14: restart checkpoints validated like ICs ---
+    ckpt_src = f"{scratch}/ckpt_src"
+    os.makedirs(ckpt_src)
+    shutil.copy(good_ics, f"{ckpt_src}/ics.hdf5")
+    c.write_config(f"{ckpt_src}/run.yaml", run_config())
+    c.run_ok([exe, "run", f"{ckpt_src}/run.yaml"], cwd=ckpt_src, quiet=True)
+    good_ckpt = sorted(glob.glob(f"{ckpt_src}/out/checkpoints/checkpoint_*.hdf5"))[-1]
+
+    def edit_ckpt(d, edit):
+        shutil.copy(good_ics, f"{d}/ics.hdf5")
+        c.write_config(f"{d}/run.yaml", run_config(time={"begin": 0.0, "end": 0.02, "dt": 0.005}))
+        path = f"{d}/checkpoint_0000000002.hdf5"
+        shutil.copy(good_ckpt, path)
+        with h5py.File(path, "r+") as f:
+            edit(f)
+        return ["run", f"{d}/run.yaml", "--restart", path]
+
+    def replace(f, name, data):
+        del f[name]
+        f[name] = data
+
+    @case("checkpoint with a NaN position", ["checkpoint_0000000002.hdf5", "/Particles/x"])
+    def _(d):
+        return edit_ckpt(d, lambda f: replace(f, "Particles/x",
+                                              np.where(np.arange(N) == 4, np.nan,
+                                                       f["Particles/x"][...])))
+
+    @case("checkpoint with a negative mass", ["checkpoint_0000000002.hdf5", "mass", "positive"])
+    def _(d):
+        return edit_ckpt(d, lambda f: replace(f, "Particles/mass", -f["Particles/mass"][...]))
+
+    @case("checkpoint with duplicate IDs", ["checkpoint_0000000002.hdf5", "/Particles/id", "more than once"])
+    def _(d):
+        def edit(f):
+            ids = f["Particles/id"][...]
+            ids[1] = ids[0]
+            replace(f, "Particles/id", ids)
+        return edit_ckpt(d, edit)
+
+    @case("checkpoint with zero particles", ["checkpoint_0000000002.hdf5", "no particles"])
+    def _(d):
+        def edit(f):
+            for k in list(f["Particles"].keys()):
+                replace(f, f"Particles/{k}", f[f"Particles/{k}"][:0])
+        return edit_ckpt(d, edit)
+
+    @case("checkpoint with an unknown particle type", ["checkpoint_0000000002.hdf5", "type", "9"])
+    def _(d):
+        def edit(f):
+            t = f["Particles/type"][...]
+            t[2] = 9
+            replace(f, "Particles/type", t)
+        return edit_ckpt(d, edit)
+
+    @case("checkpoint with a negative step", ["checkpoint_0000000002.hdf5", "Step", "-3"])
+    def _(d):
+        def edit(f):
+            f["State"].attrs["Step"] = np.int64(-3)
+        return edit_ckpt(d, edit)
+
+    @case("checkpoint with a NaN time", ["checkpoint_0000000002.hdf5", "Time", "finite"])
+    def _(d):
+        def edit(f):
+            f["State"].attrs["Time"] = np.nan
+        return edit_ckpt(d, edit)
+
     failures = []
     for i, (name, setup, expected) in enumerate(cases):
         d = f"{scratch}/case{i:02d}"
         os.makedirs(d)
         argv = setup(d)
-        r = c.run([exe] + argv, cwd=d, timeout=120, quiet=True)
+        # Address space capped at 8 GiB: no bad input needs more, and a failed memory check
+        # then ends in an allocation failure instead of taking the machine's memory.
+        r = c.run([exe] + argv, cwd=d, timeout=120, quiet=True, preexec=c.limit_memory(8))
         problems = []
         if r.rc != 2:
             problems.append(f"exit status {r.rc}, expected 2")

@@ -4,9 +4,10 @@
 Setup: a 12^3 lattice of gas particles in the unit periodic box, rho = 1, u = 1 (gamma = 5/3, so
 c = 1.05), random velocities of r.m.s. 0.1 per axis (Mach ~0.15), dt = 0.002 (Courant number
 dt c / h ~ 0.02 for h = H/2 ~ 0.08), 100 steps. Checks:
-- total energy E_kin + E_therm (timeline.csv) is conserved to 2e-4 relative: the pair terms
+- total energy E_kin + E_therm (timeline.csv) is conserved to 1e-5 relative: the pair terms
   conserve it exactly, the viscous heating returns the kinetic energy it removes, so what is left is
-  the KDK integration error O(dt^2) (measured ~1e-6); 2e-4 allows 100x that;
+  the KDK integration error O(dt^2) (measured 1.01e-6); 1e-5 allows 10x that, while the kinetic
+  energy the viscosity turns into heat is 1.2e-2 of E: heating off by 1% of it (1.2e-4) fails;
 - total momentum stays at its initial value to 1e-10 of sum m|v| (antisymmetric pair forces);
 - the motions decay (viscosity works: E_kin falls) and the thermal energy rises by what they lose;
 - the last snapshot carries InternalEnergy, Density and SmoothingLength (all positive), the SPH
@@ -65,7 +66,7 @@ def body():
     dE = np.max(np.abs(E - E[0])) / abs(E[0])
     print(f"energy: max |dE/E0| = {dE:.3e}; E_kin {K[0]:.5f} -> {K[-1]:.5f}, "
           f"E_therm {U[0]:.5f} -> {U[-1]:.5f}")
-    c.check(dE < 2e-4, f"total energy drifts by {dE:.3e} (limit 2e-4)")
+    c.check(dE < 1e-5, f"total energy drifts by {dE:.3e} (limit 1e-5)")
     c.check(K[-1] < 0.9 * K[0], f"the motions did not decay ({K[0]} -> {K[-1]})")
     c.check(U[-1] > U[0], "viscous heating did not raise the thermal energy")
     pm = np.stack([t["p_x"], t["p_y"], t["p_z"]], axis=1)

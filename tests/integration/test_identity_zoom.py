@@ -39,19 +39,11 @@ LATTICE = 16
 
 
 def positions(path):
-    with h5py.File(path, "r") as f:
-        g = f["PartType0"]
-        return dict(zip(g["ParticleIDs"][:].tolist(), g["Coordinates"][:]))
+    return c.positions_by_id(path, 0)
 
 
 def median_difference(parent_dir, child_dir, snap):
-    p = positions(os.path.join(parent_dir, snap))
-    c0 = positions(os.path.join(child_dir, "snapshot_0000.hdf5"))
-    ce = positions(os.path.join(child_dir, snap))
-    ids = [i for i in c0 if i in ce]
-    c.check(len(ids) > 100, f"{child_dir}: only {len(ids)} particles stayed inside")
-    d = np.array([np.linalg.norm(ce[i] - p[i]) for i in ids])
-    return float(np.median(d)), float(np.percentile(d, 90)), len(ids)
+    return c.zoom_position_difference(parent_dir, child_dir, snap, 0)
 
 
 def main():

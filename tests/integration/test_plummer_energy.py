@@ -6,13 +6,17 @@ Usage: test_plummer_energy.py EXE DATA SCRATCH [direct|tree]. `direct` (the defa
 test) sets gravity.method: direct; `tree` runs the same problem with the tree solver.
 
 Checks and tolerances:
-- |E(t) - E(0)| / |E(0)| < 2e-3 on every timeline row. The acceptance criterion of the project. A
-  kick-drift-kick leapfrog at this dt and softening conserves energy to ~1e-5 or better with direct
-  forces (measured: 2.2e-6); the bound leaves room for the tree solver's force errors (measured with
-  theta = 0.8: 2.3e-4), and a wrong force (sign, factor, missing pair) or a broken integrator gives
-  errors of order 1.
-- |p(t) - p(0)| < 1e-3 * sum m|v|. Direct summation conserves momentum to round-off (measured 5e-16);
-  a tree does not (its forces are not pairwise antisymmetric; measured 1.6e-4 with theta = 0.8).
+- |E(t) - E(0)| / |E(0)| on every timeline row below a bound per method, a few times what is
+  measured, so that a force error well below the obvious ones (sign, factor, missing pair, broken
+  integrator: errors of order 1) still fails. Direct: < 1e-5 (measured 1.6e-6 .. 2.2e-6, the
+  kick-drift-kick leapfrog's own error at this dt and softening). Tree (theta = 0.8, quadrupoles):
+  < 1e-3 (measured 2.2e-4 .. 2.8e-4, the tree's force errors). The project's acceptance criterion,
+  2e-3 for both, is 900x the direct summation's measured error: it would not catch a bug that
+  leaves the energy to 1e-3.
+- |p(t) - p(0)| below a bound times sum m|v|. Direct: < 1e-12 (measured 5e-16: the pair forces are
+  antisymmetric, so momentum is conserved to round-off, where the tree's forces, which are not, give
+  1.4e-4). Tree: < 2e-3 (its forces are not pairwise antisymmetric; measured 1.4e-4 .. 3.9e-4 with
+  theta = 0.8).
 - E_kin, E_pot and E_total at step 0 agree with an independent numpy computation (direct O(N^2) sum
   over pairs of -G m_i m_j / sqrt(r^2 + eps^2), plus sum m v^2 / 2) on snapshot_0000 (written at
   t = 0) and on the IC file. Direct: to 1e-10 relative; both sides differ only in summation order
@@ -32,6 +36,10 @@ import common as c
 
 METHOD = sys.argv[4] if len(sys.argv) > 4 else "direct"
 E_POT_TOL = {"direct": 1e-10, "tree": 1e-3}[METHOD]
+# Bounds on the energy error |E(t) - E(0)| / |E(0)| and the momentum drift / sum m|v|, a few times
+# the measured values (direct: 2.2e-6 and 5e-16, round-off; tree: 2.8e-4 and 3.9e-4): the docstring.
+E_TOL = {"direct": 1e-5, "tree": 1e-3}[METHOD]
+P_TOL = {"direct": 1e-12, "tree": 2e-3}[METHOD]
 
 N, SEED, G, EPS, DT, T_END = 1024, 7, 1.0, 0.02, 0.002, 10.0
 STEPS = 5000
@@ -67,7 +75,8 @@ def body():
     worst = int(np.argmax(dE))
     print(f"max |E(t)-E(0)|/|E(0)| = {dE[worst]:.3e} at step {steps[worst]}; "
           f"final {dE[-1]:.3e}")
-    c.check(dE[worst] < 2e-3, f"energy error {dE[worst]:.3e} at step {steps[worst]} exceeds 2e-3")
+    c.check(dE[worst] < E_TOL,
+            f"energy error {dE[worst]:.3e} at step {steps[worst]} exceeds {E_TOL:g} ({METHOD})")
     c.check(np.allclose(t["E_total"], t["E_kin"] + t["E_pot"] + t["E_therm"], rtol=1e-12, atol=0),
             "E_total != E_kin + E_pot + E_therm")
 
@@ -96,8 +105,9 @@ def body():
     p = np.stack([t["p_x"], t["p_y"], t["p_z"]], axis=1)
     dp = np.linalg.norm(p - p[0], axis=1)
     print(f"max |p(t)-p(0)| = {dp.max():.3e} = {dp.max() / scale:.3e} * sum m|v| ({scale:.4g})")
-    c.check(dp.max() < 1e-3 * scale,
-            f"momentum drift {dp.max():.3e} exceeds 1e-3 * sum m|v| = {1e-3 * scale:.3e}")
+    c.check(dp.max() < P_TOL * scale,
+            f"momentum drift {dp.max():.3e} exceeds {P_TOL:g} * sum m|v| = {P_TOL * scale:.3e} "
+            f"({METHOD})")
 
     # The system evolved, and stayed in virial equilibrium.
     disp = np.mean(np.linalg.norm(b["Coordinates"] - a["Coordinates"], axis=1))

@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
 """Sedov-Taylor blast (issue 4 acceptance): E = 1 into the 32 particles nearest the centre of a cold
 uniform lattice (rho = 1, u = 1e-6) in the unit periodic box, SPH only (M4 kernel,
-Monaghan viscosity alpha = 1, beta = 2, asymmetric energy equation: the symmetric one drives the
-cold neighbours of the hot particles below u = 0 and the clamp creates energy, docs/sph.md).
+Monaghan viscosity alpha = 1, beta = 2, the default (asymmetric) energy equation: the symmetric one
+drives the cold neighbours of the hot particles below u = 0 and the clamp creates energy, 3.8% at
+25 neighbours on a glass, docs/sph.md; every mode checks that the clamp created nothing: the
+timeline's E_clamp stays below 1e-6 of E).
 
 Modes (the first ARG):
 - `acceptance` (label long, ~1 min on two shared cores): the issue's 40^3 lattice to t = 0.05,
@@ -23,7 +25,12 @@ Modes (the first ARG):
   acceptance figure itself), energy to 5e-3 (8 times the measured error, which comes from the
   KDK steps of the first hot phase): these catch a regression of the solver or the ICs at this
   resolution; they are not the acceptance.
-Also checked in both: xi0 = 1.15167 to 1e-4 (the reference is right), the blast is spherical
+- `glass` (label long, ~2 min): issue 14's case, the same blast on a 40^3 glass (multizoom ic glass,
+  the 32 particles nearest the centre heated) with the paper's 25 neighbours and Courant 0.2, the
+  default energy equation. The symmetric form ended this run 3.8% above its initial energy; the
+  limit here is 2e-3 (the asymmetric form's KDK error, measured below). The shock position on a
+  glass with 25 neighbours lags as on the lattice: limit 15% of R, density jump above 2.
+Also checked in all: xi0 = 1.15167 to 1e-4 (the reference is right), the blast is spherical
 (the peak radius of each octant of the box agrees with the whole one to 2 bins) and the momentum
 stays zero (1e-10 of sum m|v|; measured 5e-16).
 """
@@ -43,6 +50,8 @@ MODES = {
     # paper's 25 neighbours, fixed step)
     "acceptance": dict(n=40, dt=1.0e-3, courant=0.2, ngb=64, r_tol=0.07, jump=2.0, e_tol=0.01),
     "quick": dict(n=24, dt=3.6e-4, courant=0.0, ngb=25, r_tol=0.20, jump=2.0, e_tol=5e-3),
+    "glass": dict(n=40, dt=1.0e-3, courant=0.2, ngb=25, r_tol=0.15, jump=2.0, e_tol=2e-3,
+                  glass=True),
 }
 T_END = 0.05
 
@@ -54,19 +63,35 @@ def body():
     xi = sedov.xi0(5.0 / 3.0)
     print(f"xi0 from the similarity ODEs: {xi:.6f}")
     c.check(abs(xi - 1.15167) < 1e-4, f"xi0 = {xi} (expected 1.15167)")
-    ic = c.write_config(os.path.join(scratch, "ic.yaml"), {
-        "output": {"file": "ics.hdf5"},
-        "sedov": {"n": prm["n"], "size": 1.0, "density": 1.0, "energy": 1.0, "heated": 32,
-                  "u_background": 1e-6}})
-    c.run_ok([exe, "ic", "sedov", ic])
+    if prm.get("glass"):
+        n3 = prm["n"] ** 3
+        ic = c.write_config(os.path.join(scratch, "ic.yaml"), {
+            "output": {"file": "ics.hdf5"},
+            "glass": {"n_side": prm["n"], "box": 1.0, "mass": 1.0, "species": "gas", "u": 1e-6}})
+        c.run_ok([exe, "ic", "glass", ic])
+        with h5py.File(os.path.join(scratch, "ics.hdf5"), "r+") as f:
+            g = f["PartType0"]
+            x = g["Coordinates"][...]
+            m = g["Masses"][...] if "Masses" in g else np.full(n3, 1.0 / n3)
+            u = np.full(n3, 1e-6)
+            hot = np.argsort(np.sum((x - 0.5) ** 2, axis=1), kind="stable")[:32]
+            u[hot] = 1.0 / np.sum(m[hot])  # E = 1 in the 32 nearest the centre
+            if "InternalEnergy" in g:
+                del g["InternalEnergy"]
+            g["InternalEnergy"] = u
+    else:
+        ic = c.write_config(os.path.join(scratch, "ic.yaml"), {
+            "output": {"file": "ics.hdf5"},
+            "sedov": {"n": prm["n"], "size": 1.0, "density": 1.0, "energy": 1.0, "heated": 32,
+                      "u_background": 1e-6}})
+        c.run_ok([exe, "ic", "sedov", ic])
     cfg = c.write_config(os.path.join(scratch, "run.yaml"), {
         "ics": {"file": "ics.hdf5"},
         "box": {"periodic": True},
         "time": {"begin": 0.0, "end": T_END, "dt": prm["dt"], "courant": prm["courant"]},
         "output": {"dir": "out", "times": [T_END]},
         "gravity": {"enabled": False},
-        "hydro": {"gamma": 5.0 / 3.0, "neighbours": prm["ngb"], "alpha": 1.0, "beta": 2.0,
-                  "energy_equation": "asymmetric"},
+        "hydro": {"gamma": 5.0 / 3.0, "neighbours": prm["ngb"], "alpha": 1.0, "beta": 2.0},
         "checkpoint": {"every_steps": 100000},
         "threads": 2,
     })
@@ -83,6 +108,10 @@ def body():
     jump = fig["rho_peak"] / fig["rho_ambient"]
     _, dE_t, dp = c.conservation(os.path.join(out, "timeline.csv"))
     dE = dE_t.max()
+    _, _, tl = c.read_timeline(os.path.join(out, "timeline.csv"))
+    clamp = tl["E_clamp"].max() / abs(tl["E_total"][0])
+    print(f"energy created by the clamp at u = 0: {clamp:.2e} of E0 (limit 1e-6)")
+    c.check(clamp < 1e-6, f"the u >= 0 clamp created {clamp:.2e} of the energy")
     print(f"density peak at r = {fig['r_peak']:.4f}, analytic R = {fig['R_shock']:.4f}: "
           f"ratio {ratio:.4f} (limit 1 +- {prm['r_tol']})")
     print(f"peak density {fig['rho_peak']:.3f}, ambient {fig['rho_ambient']:.4f}: "
@@ -96,7 +125,8 @@ def body():
     for octant in range(8):
         sel = np.all((d > 0) == np.array([(octant >> k) & 1 for k in range(3)], bool), axis=1)
         fo = sedov.blast_figures(pos[sel], rho[sel], 1.0, t)
-        c.check(abs(fo["r_peak"] - fig["r_peak"]) <= 0.025 + 1e-12,
+        bins = 3 if prm.get("glass") else 2  # a glass is not mirror-symmetric
+        c.check(abs(fo["r_peak"] - fig["r_peak"]) <= 0.0125 * bins + 1e-12,
                 f"octant {octant}: peak at {fo['r_peak']:.4f}, whole {fig['r_peak']:.4f}")
     c.check(abs(ratio - 1) < prm["r_tol"], f"peak radius ratio {ratio:.4f} off by more than "
             f"{prm['r_tol']}")

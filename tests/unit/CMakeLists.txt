@@ -42,7 +42,8 @@ foreach(name test_tree test_ewald test_glass)
 endforeach()
 
 # The acceptance cases of the tree solver at full size (Hernquist N = 1e5, lambs30k, the GADGET-4
-# z = 0 box), printing the error tables: label `long` (ctest -L long), skipped by .ci/run.
+# z = 0 box), printing the error tables: label `long` (ctest -L long; scripts/test skips it, .ci/run
+# runs it).
 add_executable(test_tree_accuracy test_tree_accuracy.cpp)
 target_link_libraries(test_tree_accuracy PRIVATE multizoom_gravity multizoom_ics multizoom_io
                       ${HDF5_C_LIBRARIES} GTest::gtest_main multizoom_warnings)

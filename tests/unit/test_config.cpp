@@ -32,7 +32,9 @@ gravity:
   softening: 0.05
 )";
 
-YAML::Node minimal() { return YAML::Load(kMinimal); }
+YAML::Node minimal() {
+  return YAML::Load(kMinimal);
+}
 
 // Runs `f`, expects an InputError and returns its message (empty string, and a failure, if
 // nothing or something else was thrown).
@@ -50,27 +52,33 @@ std::string input_error(const std::function<void()>& f) {
 }
 
 // Message of validating `yaml` (a full document) against the run schema.
-std::string validate_error(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
-  return input_error([&] { cfg::validate(mz::leapfrog::run_schema(), YAML::Load(yaml), "run.yaml", overrides); });
+std::string validate_error(const std::string& yaml,
+                           const std::vector<std::string>& overrides = {}) {
+  return input_error(
+      [&] { cfg::validate(mz::leapfrog::run_schema(), YAML::Load(yaml), "run.yaml", overrides); });
 }
 
 // Message of validating the minimal configuration with one key changed.
-std::string error_with(const std::string& section, const std::string& key, const std::string& value) {
+std::string error_with(const std::string& section, const std::string& key,
+                       const std::string& value) {
   YAML::Node root = minimal();
-  if (section.empty()) root[key] = YAML::Load(value);
-  else root[section][key] = YAML::Load(value);
+  if (section.empty())
+    root[key] = YAML::Load(value);
+  else
+    root[section][key] = YAML::Load(value);
   return input_error([&] { cfg::validate(mz::leapfrog::run_schema(), root, "run.yaml"); });
 }
 
 std::string override_error(const std::string& text) {
-  return input_error([&] { cfg::validate(mz::leapfrog::run_schema(), minimal(), "run.yaml", {text}); });
+  return input_error(
+      [&] { cfg::validate(mz::leapfrog::run_schema(), minimal(), "run.yaml", {text}); });
 }
 
 #define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << "message: " << (msg)
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::path(testing::TempDir()) /
-                   ("multizoom_test_config_" + std::to_string(::getpid()) + "_" + name);
+                     ("multizoom_test_config_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -144,8 +152,8 @@ TEST(Validate, GivenValuesAreKept) {
 
 TEST(Validate, EmptyOrNullSectionsAreFine) {
   // "checkpoint:" with nothing under it is a null section: defaults apply.
-  const YAML::Node v = cfg::validate(mz::leapfrog::run_schema(),
-                                     YAML::Load(std::string(kMinimal) + "checkpoint:\n"), "run.yaml");
+  const YAML::Node v = cfg::validate(
+      mz::leapfrog::run_schema(), YAML::Load(std::string(kMinimal) + "checkpoint:\n"), "run.yaml");
   EXPECT_EQ(v["checkpoint"]["keep"].as<int>(), 2);
 }
 
@@ -454,7 +462,8 @@ TEST(Schema, AccelSchemaRequiresNothing) {
 // parse_run_config: cross-key checks and derived values
 
 namespace {
-mz::leapfrog::RunConfig parse(const YAML::Node& root, const std::vector<std::string>& overrides = {}) {
+mz::leapfrog::RunConfig parse(const YAML::Node& root,
+                              const std::vector<std::string>& overrides = {}) {
   return mz::leapfrog::parse_run_config(root, "run.yaml", "/base/dir", overrides);
 }
 std::string parse_error(const std::vector<std::string>& overrides, YAML::Node root = minimal()) {
@@ -489,8 +498,9 @@ TEST(RunConfig, MinimalDerivedValues) {
 }
 
 TEST(RunConfig, PathsBoxTimesAndUnits) {
-  const auto c = parse(minimal(), {"ics.file=/abs/ic.hdf5", "output.dir=../run1", "box.size=[1, 2, 3]",
-                                   "output.times=[0.5, 0.25, 1.0]", "units.G=43007.1"});
+  const auto c =
+      parse(minimal(), {"ics.file=/abs/ic.hdf5", "output.dir=../run1", "box.size=[1, 2, 3]",
+                        "output.times=[0.5, 0.25, 1.0]", "units.G=43007.1"});
   EXPECT_EQ(c.ics_file, fs::path("/abs/ic.hdf5"));
   EXPECT_EQ(c.out_dir, fs::path("/base/run1"));
   ASSERT_TRUE(c.box.has_value());
@@ -566,7 +576,8 @@ TEST(RunConfig, GravityNeedsSoftening) {
   const auto c = parse(root, {"gravity.enabled=false"});
   EXPECT_FALSE(c.gravity.enabled);
   // A periodic box without gravity is fine; periodic gravity in a box that is not a cube is not.
-  const auto p = parse(minimal(), {"box.periodic=true", "gravity.enabled=false", "box.size=[1, 2, 3]"});
+  const auto p =
+      parse(minimal(), {"box.periodic=true", "gravity.enabled=false", "box.size=[1, 2, 3]"});
   EXPECT_TRUE(p.periodic);
   m = parse_error({"box.periodic=true", "box.size=[1, 2, 3]"});
   EXPECT_HAS(m, "run.yaml: box.");

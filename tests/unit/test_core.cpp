@@ -148,7 +148,8 @@ TEST(Morton, ReorderSortsByKeyStablyAndReturnsThePermutation) {
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   mz::Particles p;
-  for (std::uint64_t i = 0; i < 2000; ++i) p.push_back(1, i, u(rng), {u(rng), u(rng), u(rng)}, {u(rng), 0, 0});
+  for (std::uint64_t i = 0; i < 2000; ++i)
+    p.push_back(1, i, u(rng), {u(rng), u(rng), u(rng)}, {u(rng), 0, 0});
   // Duplicates of the same position: stable sort keeps their original relative order.
   for (std::uint64_t i = 2000; i < 2010; ++i) p.push_back(1, i, 1.0, {0.5, 0.5, 0.5}, {0, 0, 0});
   const mz::Particles before = p;
@@ -244,7 +245,8 @@ TEST(Particles, ResizePushBackAndCountByType) {
   p.push_back(1, 9, 0.5, {0, 0, 0}, {0, 0, 0});
   p.push_back(1, 10, 0.5, {0, 0, 0}, {0, 0, 0});
   ASSERT_EQ(p.size(), 4u);
-  for (const auto* v : {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.ax, &p.ay, &p.az, &p.pot, &p.mass})
+  for (const auto* v :
+       {&p.x, &p.y, &p.z, &p.vx, &p.vy, &p.vz, &p.ax, &p.ay, &p.az, &p.pot, &p.mass})
     EXPECT_EQ(v->size(), 4u);
   EXPECT_EQ(p.id.size(), 4u);
   EXPECT_EQ(p.type.size(), 4u);

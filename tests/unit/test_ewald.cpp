@@ -33,9 +33,15 @@ namespace {
 constexpr double kXi = 2.8372975;  // lim (periodic potential + 1/r) of a unit mass, unit box
 const double kPi = std::numbers::pi;
 
-double wrap(double d) { return d - std::nearbyint(d); }  // into [-1/2, 1/2]
-V3 wrap(const V3& r) { return {wrap(r[0]), wrap(r[1]), wrap(r[2])}; }
-double norm(const V3& r) { return std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]); }
+double wrap(double d) {
+  return d - std::nearbyint(d);
+}  // into [-1/2, 1/2]
+V3 wrap(const V3& r) {
+  return {wrap(r[0]), wrap(r[1]), wrap(r[2])};
+}
+double norm(const V3& r) {
+  return std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+}
 
 // J as a full matrix.
 double J(const gr::EwaldValue& v, int a, int b) {
@@ -69,7 +75,8 @@ TEST(EwaldExact, LatticeHasZeroForceAndScaledPotential) {
       for (int k = 0; k < 4; ++k) {
         const V3 p{i / 4.0, j / 4.0, k / 4.0};
         if (p == centre) continue;
-        const gr::EwaldValue v = gr::ewald_exact(wrap(V3{centre[0] - p[0], centre[1] - p[1], centre[2] - p[2]}));
+        const gr::EwaldValue v =
+            gr::ewald_exact(wrap(V3{centre[0] - p[0], centre[1] - p[1], centre[2] - p[2]}));
         for (int a = 0; a < 3; ++a) f[a] += v.f[a];
         pot += v.pot;
         ++count;
@@ -93,7 +100,8 @@ TEST(EwaldExact, SubLatticeScaling) {
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 2; ++j)
         for (int k = 0; k < 2; ++k) {
-          const gr::EwaldValue v = gr::ewald_exact(wrap(V3{x[0] - i / 2.0, x[1] - j / 2.0, x[2] - k / 2.0}));
+          const gr::EwaldValue v =
+              gr::ewald_exact(wrap(V3{x[0] - i / 2.0, x[1] - j / 2.0, x[2] - k / 2.0}));
           sum.pot += v.pot;
           for (int a = 0; a < 3; ++a) sum.f[a] += v.f[a];
           for (int a = 0; a < 6; ++a) sum.J[a] += v.J[a];
@@ -179,8 +187,10 @@ TEST(EwaldExact, PairApproachesNewtonAtSmallSeparation) {
       const double relative = norm(dev) * len * len;  // |f - Newton| / |Newton|
       const double tol = 5 * len * len + 1e-6;
       EXPECT_NEAR(relative / r3, 4 * kPi / 3, tol * 4 * kPi / 3) << len;
-      for (int a = 0; a < 3; ++a) EXPECT_NEAR(dev[a], 4 * kPi / 3 * r[a], tol * 4 * kPi / 3 * len) << len;
-      EXPECT_NEAR(e.pot + 1 / len, xi - 2 * kPi / 3 * len * len, 5 * len * len * len * len + 1e-12) << len;
+      for (int a = 0; a < 3; ++a)
+        EXPECT_NEAR(dev[a], 4 * kPi / 3 * r[a], tol * 4 * kPi / 3 * len) << len;
+      EXPECT_NEAR(e.pot + 1 / len, xi - 2 * kPi / 3 * len * len, 5 * len * len * len * len + 1e-12)
+          << len;
     }
   }
 }
@@ -200,7 +210,8 @@ TEST(EwaldExact, CorrectionNearTheOrigin) {
     const gr::EwaldValue c = gr::ewald_correction_exact(r);
     const double l2 = len * len;
     EXPECT_NEAR(c.pot, xi - 2 * kPi / 3 * l2, 5 * l2 * l2 + 1e-11) << "r = " << len;
-    for (int a = 0; a < 3; ++a) EXPECT_NEAR(c.f[a], 4 * kPi / 3 * r[a], 20 * l2 * len + 1e-11) << "r = " << len;
+    for (int a = 0; a < 3; ++a)
+      EXPECT_NEAR(c.f[a], 4 * kPi / 3 * r[a], 20 * l2 * len + 1e-11) << "r = " << len;
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b)
         EXPECT_NEAR(J(c, a, b), a == b ? 4 * kPi / 3 : 0.0, 60 * l2 + 1e-8) << "r = " << len;
@@ -228,7 +239,9 @@ TEST(EwaldExact, SelfPotentialConstant) {
 TEST(EwaldExact, FiniteDifferences) {
   std::mt19937_64 rng(10);
   for (bool correction : {false, true}) {
-    auto eval = [&](const V3& r) { return correction ? gr::ewald_correction_exact(r) : gr::ewald_exact(r); };
+    auto eval = [&](const V3& r) {
+      return correction ? gr::ewald_correction_exact(r) : gr::ewald_exact(r);
+    };
     auto check = [&](const V3& r, double h, double tol) {
       const gr::EwaldValue v = eval(r);
       double fscale = 1, jscale = 1;
@@ -239,7 +252,8 @@ TEST(EwaldExact, FiniteDifferences) {
         rp[b] += h;
         rm[b] -= h;
         const gr::EwaldValue p = eval(rp), m = eval(rm);
-        EXPECT_NEAR(-(p.pot - m.pot) / (2 * h), v.f[b], tol * fscale) << correction << " |r| = " << norm(r);
+        EXPECT_NEAR(-(p.pot - m.pot) / (2 * h), v.f[b], tol * fscale)
+            << correction << " |r| = " << norm(r);
         for (int a = 0; a < 3; ++a)
           EXPECT_NEAR((p.f[a] - m.f[a]) / (2 * h), J(v, a, b), tol * jscale)
               << correction << " |r| = " << norm(r);
@@ -271,7 +285,8 @@ std::array<double, 10> second_derivative_bound(int points) {
   std::mt19937_64 rng(11);
   std::array<double, 10> best{};
   auto pack = [](const gr::EwaldValue& v) {
-    return std::array<double, 10>{v.pot, v.f[0], v.f[1], v.f[2], v.J[0], v.J[1], v.J[2], v.J[3], v.J[4], v.J[5]};
+    return std::array<double, 10>{v.pot,  v.f[0], v.f[1], v.f[2], v.J[0],
+                                  v.J[1], v.J[2], v.J[3], v.J[4], v.J[5]};
   };
   const double d = 1e-3;
   for (int t = 0; t < points; ++t) {
@@ -298,7 +313,7 @@ std::array<double, 10> table_error(const gr::EwaldTable& table, int points, std:
   for (int t = 0; t < points; ++t) {
     const V3 r = random_point(rng, 0.5);
     const gr::EwaldValue a = table.correction(r), e = gr::ewald_correction_exact(r);
-    const double d[10] = {a.pot - e.pot, a.f[0] - e.f[0], a.f[1] - e.f[1], a.f[2] - e.f[2],
+    const double d[10] = {a.pot - e.pot,   a.f[0] - e.f[0], a.f[1] - e.f[1], a.f[2] - e.f[2],
                           a.J[0] - e.J[0], a.J[1] - e.J[1], a.J[2] - e.J[2], a.J[3] - e.J[3],
                           a.J[4] - e.J[4], a.J[5] - e.J[5]};
     for (int q = 0; q < 10; ++q) worst[q] = std::max(worst[q], std::abs(d[q]));
@@ -344,11 +359,13 @@ TEST(EwaldTable, DefaultTableAccuracy) {
   const auto err = table_error(table, 2000, 13);
   const double h = 0.5 / 64;
   for (int q = 0; q < 10; ++q) {
-    std::printf("n = 64 quantity %d max error %.3e bound %.3e\n", q, err[q], h * h / 8 * D[q] + 2e-6);
+    std::printf("n = 64 quantity %d max error %.3e bound %.3e\n", q, err[q],
+                h * h / 8 * D[q] + 2e-6);
     EXPECT_LE(err[q], h * h / 8 * D[q] + 2e-6) << q;
   }
   // Node values are the exact ones rounded to float.
-  const gr::EwaldValue a = table.correction({0.25, 0.125, 0.0625}), e = gr::ewald_correction_exact({0.25, 0.125, 0.0625});
+  const gr::EwaldValue a = table.correction({0.25, 0.125, 0.0625}),
+                       e = gr::ewald_correction_exact({0.25, 0.125, 0.0625});
   EXPECT_NEAR(a.pot, e.pot, 1e-6);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(a.f[k], e.f[k], 1e-6);
   EXPECT_NEAR(table.correction({0, 0, 0}).pot, kXi, 1e-6);
@@ -424,8 +441,9 @@ TEST(EwaldDirect, PeriodicDirectMatchesExactEwaldPairSum) {
   p.box = L;
   const gr::DirectSummation direct(p);
   std::vector<double> ax(n), ay(n), az(n), pot(n);
-  direct.compute({x.data(), y.data(), z.data(), m.data(), n},
-                 {x.data(), y.data(), z.data(), ax.data(), ay.data(), az.data(), pot.data(), n, true});
+  direct.compute(
+      {x.data(), y.data(), z.data(), m.data(), n},
+      {x.data(), y.data(), z.data(), ax.data(), ay.data(), az.data(), pot.data(), n, true});
   // Brute force, each pair once (f antisymmetric, pot even).
   std::vector<double> bx(n, 0), by(n, 0), bz(n, 0), bp(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -449,14 +467,16 @@ TEST(EwaldDirect, PeriodicDirectMatchesExactEwaldPairSum) {
   const double ef = h * h / 8 * std::max({D[1], D[2], D[3]}) + 2e-6, ep = h * h / 8 * D[0] + 2e-6;
   std::vector<double> rel;
   for (std::size_t i = 0; i < n; ++i) {
-    const double da = std::sqrt((ax[i] - bx[i]) * (ax[i] - bx[i]) + (ay[i] - by[i]) * (ay[i] - by[i]) +
-                                (az[i] - bz[i]) * (az[i] - bz[i]));
+    const double da =
+        std::sqrt((ax[i] - bx[i]) * (ax[i] - bx[i]) + (ay[i] - by[i]) * (ay[i] - by[i]) +
+                  (az[i] - bz[i]) * (az[i] - bz[i]));
     EXPECT_LT(da, std::sqrt(3.0) * ef * G * mtot / (L * L)) << i;
     EXPECT_LT(std::abs(pot[i] - bp[i]), ep * G * mtot / L) << i;
     rel.push_back(da / std::sqrt(bx[i] * bx[i] + by[i] * by[i] + bz[i] * bz[i]));
   }
   std::sort(rel.begin(), rel.end());
-  std::printf("periodic direct vs exact Ewald pair sum: median %.3e max %.3e\n", rel[n / 2], rel.back());
+  std::printf("periodic direct vs exact Ewald pair sum: median %.3e max %.3e\n", rel[n / 2],
+              rel.back());
   EXPECT_LT(rel[n / 2], 2e-5);
   EXPECT_LT(rel.back(), 2e-4);
 }

@@ -61,13 +61,15 @@ Result compute(const gr::Solver& s, const Cloud& src, const std::vector<double>&
   r.ay.assign(n, 99.0);
   r.az.assign(n, 99.0);
   r.pot.assign(n, 99.0);
-  gr::Targets t{tx.data(), ty.data(), tz.data(), r.ax.data(), r.ay.data(), r.az.data(),
-                r.pot.data(), n, same};
+  gr::Targets t{tx.data(),   ty.data(),    tz.data(), r.ax.data(), r.ay.data(),
+                r.az.data(), r.pot.data(), n,         same};
   s.compute(src.sources(), t);
   return r;
 }
 
-Result self_gravity(const gr::Solver& s, const Cloud& c) { return compute(s, c, c.x, c.y, c.z, true); }
+Result self_gravity(const gr::Solver& s, const Cloud& c) {
+  return compute(s, c, c.x, c.y, c.z, true);
+}
 
 // Brute-force reference, written independently of the solver: for each target, the plain sum of
 // G m_j (x_j - x_i) / (r^2 + eps^2)^(3/2) and -G m_j / sqrt(r^2 + eps^2) over the sources, skipping
@@ -201,7 +203,8 @@ TEST(Direct, MatchesBruteForceReference) {
 TEST(Direct, SelfGravityOfParticlesMatchesReference) {
   const Cloud c = random_cloud(200, 12);
   mz::Particles p;
-  for (std::size_t i = 0; i < c.size(); ++i) p.push_back(1, i + 1, c.m[i], {c.x[i], c.y[i], c.z[i]}, {0, 0, 0});
+  for (std::size_t i = 0; i < c.size(); ++i)
+    p.push_back(1, i + 1, c.m[i], {c.x[i], c.y[i], c.z[i]}, {0, 0, 0});
   const gr::DirectSummation solver(params(1.3, 0.01));
   EXPECT_EQ(solver.name(), "direct");
   gr::compute_self_gravity(solver, p);
@@ -375,7 +378,8 @@ TEST(GravityParams, DefaultsAndValues) {
   EXPECT_EQ(p.softening, 0.1);
   EXPECT_EQ(p.opening_angle, 0.8);
   EXPECT_TRUE(p.quadrupole);
-  const gr::Params q = parse_gravity("gravity: {softening: 0, opening_angle: 0.5, quadrupole: false}");
+  const gr::Params q =
+      parse_gravity("gravity: {softening: 0, opening_angle: 0.5, quadrupole: false}");
   EXPECT_EQ(q.softening, 0.0);
   EXPECT_EQ(q.opening_angle, 0.5);
   EXPECT_FALSE(q.quadrupole);
@@ -386,7 +390,8 @@ TEST(GravityParams, SofteningRequiredOnlyWhenEnabled) {
     parse_gravity("gravity: {}");
     FAIL() << "expected InputError";
   } catch (const mz::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("g.yaml: gravity.softening"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("g.yaml: gravity.softening"), std::string::npos)
+        << e.what();
   }
   const gr::Params p = parse_gravity("gravity: {enabled: false}");
   EXPECT_FALSE(p.enabled);

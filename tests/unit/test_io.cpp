@@ -1,9 +1,9 @@
-// Unit tests of multizoom_io: snapshot round trips, reading GADGET-4's own files (checked against an
-// independent reading with the HDF5 C API), rejection of bad files, the periodic-box check and
+// Unit tests of multizoom_io: snapshot round trips, reading GADGET-4's own files (checked against
+// an independent reading with the HDF5 C API), rejection of bad files, the periodic-box check and
 // checkpoints.
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <bit>
@@ -46,7 +46,7 @@ bool same_bits(double a, double b) {
 // A fresh, empty folder for one test.
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::path(testing::TempDir()) /
-                   ("multizoom_test_io_" + std::to_string(::getpid()) + "_" + name);
+                     ("multizoom_test_io_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -160,8 +160,10 @@ struct Gadget {
       H5Id h(H5Gcreate2(f, "Header", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
       h5_attr(h, "NumPart_ThisFile", H5T_STD_U64LE, H5T_NATIVE_UINT64, npart.data(), npart.size());
       h5_attr(h, "NumPart_Total", H5T_STD_U64LE, H5T_NATIVE_UINT64, ntotal.data(), ntotal.size());
-      h5_attr(h, "MassTable", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, mass_table.data(), mass_table.size());
-      h5_attr(h, "BoxSize", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, box.data(), box.size(), box.size() == 1);
+      h5_attr(h, "MassTable", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, mass_table.data(),
+              mass_table.size());
+      h5_attr(h, "BoxSize", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, box.data(), box.size(),
+              box.size() == 1);
       h5_attr(h, "NumFilesPerSnapshot", H5T_STD_I32LE, H5T_NATIVE_INT32, &num_files, 1, true);
       const double time = 0.5;
       h5_attr(h, "Time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &time, 1, true);
@@ -169,15 +171,19 @@ struct Gadget {
     if (!group) return;
     H5Id g(H5Gcreate2(f, "PartType1", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
     const hsize_t n = ids.size();
-    if (with_pos) h5_dataset(g, "Coordinates", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, pos.data(), pos_dims);
-    if (with_vel) h5_dataset(g, "Velocities", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vel.data(), {vel.size() / 3, 3});
+    if (with_pos)
+      h5_dataset(g, "Coordinates", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, pos.data(), pos_dims);
+    if (with_vel)
+      h5_dataset(g, "Velocities", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vel.data(),
+                 {vel.size() / 3, 3});
     if (float_ids) {
       std::vector<double> f_ids(ids.begin(), ids.end());
       h5_dataset(g, "ParticleIDs", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, f_ids.data(), {n});
     } else {
       h5_dataset(g, "ParticleIDs", H5T_STD_U64LE, H5T_NATIVE_UINT64, ids.data(), {n});
     }
-    if (with_mass) h5_dataset(g, "Masses", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, mass.data(), {mass.size()});
+    if (with_mass)
+      h5_dataset(g, "Masses", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, mass.data(), {mass.size()});
   }
 };
 
@@ -256,7 +262,8 @@ TEST(Snapshot, WriteThenReadIsExact) {
 
   // Accelerations and potentials are written too (read independently, they match bit for bit).
   const fs::path f = d / "snap.hdf5";
-  EXPECT_EQ(h5_shape(f, "/PartType1/Acceleration"), (std::vector<hsize_t>{p.count_by_type()[1], 3}));
+  EXPECT_EQ(h5_shape(f, "/PartType1/Acceleration"),
+            (std::vector<hsize_t>{p.count_by_type()[1], 3}));
   const auto pot4 = h5_read_dataset<double>(f, "/PartType4/Potential", H5T_NATIVE_DOUBLE);
   std::vector<double> want;
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -286,7 +293,8 @@ TEST(Snapshot, IdealisedUnitsNonCubicBoxAndNoGravity) {
   EXPECT_FALSE(s.info.units.physical);
   EXPECT_TRUE(h5_shape(d / "s.hdf5", "/PartType1/Acceleration").empty());
   EXPECT_TRUE(h5_shape(d / "s.hdf5", "/PartType1/Potential").empty());
-  EXPECT_EQ(h5_read_attr(d / "s.hdf5", "/Header", "BoxSize"), (std::vector<double>{1.0, 2.0e5, 3.0}));
+  EXPECT_EQ(h5_read_attr(d / "s.hdf5", "/Header", "BoxSize"),
+            (std::vector<double>{1.0, 2.0e5, 3.0}));
   fs::remove_all(d);
 }
 
@@ -305,8 +313,9 @@ TEST(Snapshot, OverwritesAtomicallyAndFailsCleanly) {
   EXPECT_EQ(io::read_snapshot(d / "s.hdf5").particles.size(), 7u);
   EXPECT_EQ(listing(d), std::vector<std::string>{"s.hdf5"});
   // Writing into a folder that does not exist is a RunError and leaves nothing behind.
-  EXPECT_THROW(io::write_snapshot(d / "missing" / "s.hdf5", random_particles(5, 3), io::WriteInfo{}),
-               mz::RunError);
+  EXPECT_THROW(
+      io::write_snapshot(d / "missing" / "s.hdf5", random_particles(5, 3), io::WriteInfo{}),
+      mz::RunError);
   EXPECT_EQ(listing(d), std::vector<std::string>{"s.hdf5"});
   fs::remove_all(d);
 }
@@ -378,8 +387,10 @@ TEST(Gadget4, SnapshotMatchesIndependentReading) {
   EXPECT_EQ(s.info.time, 1.0);  // z = 0
   EXPECT_EQ(s.info.redshift, h5_read_attr(kGadgetSnap, "/Header", "Redshift").at(0));
   EXPECT_TRUE(s.info.has_units);
-  EXPECT_EQ(s.info.units.length_in_cm, h5_read_attr(kGadgetSnap, "/Parameters", "UnitLength_in_cm").at(0));
-  EXPECT_EQ(s.info.units.mass_in_g, h5_read_attr(kGadgetSnap, "/Parameters", "UnitMass_in_g").at(0));
+  EXPECT_EQ(s.info.units.length_in_cm,
+            h5_read_attr(kGadgetSnap, "/Parameters", "UnitLength_in_cm").at(0));
+  EXPECT_EQ(s.info.units.mass_in_g,
+            h5_read_attr(kGadgetSnap, "/Parameters", "UnitMass_in_g").at(0));
   EXPECT_EQ(s.info.units.velocity_in_cm_per_s,
             h5_read_attr(kGadgetSnap, "/Parameters", "UnitVelocity_in_cm_per_s").at(0));
   // GADGET-4 writes GravityConstantInternal = 0 (derived); G then comes from the cgs units:
@@ -392,7 +403,8 @@ TEST(Gadget4, SnapshotMatchesIndependentReading) {
   // Positions and velocities: the file's float32 values converted to double, exactly.
   const auto pos = h5_read_dataset<float>(kGadgetSnap, "/PartType1/Coordinates", H5T_NATIVE_FLOAT);
   const auto vel = h5_read_dataset<float>(kGadgetSnap, "/PartType1/Velocities", H5T_NATIVE_FLOAT);
-  const auto ids = h5_read_dataset<std::uint32_t>(kGadgetSnap, "/PartType1/ParticleIDs", H5T_NATIVE_UINT32);
+  const auto ids =
+      h5_read_dataset<std::uint32_t>(kGadgetSnap, "/PartType1/ParticleIDs", H5T_NATIVE_UINT32);
   ASSERT_EQ(pos.size(), 3 * n);
   ASSERT_EQ(vel.size(), 3 * n);
   ASSERT_EQ(ids.size(), n);
@@ -430,7 +442,9 @@ TEST(Gadget4, InitialConditionsAreReadable) {
 
 class BadFile : public testing::Test {
  protected:
-  void SetUp() override { dir_ = temp_dir(testing::UnitTest::GetInstance()->current_test_info()->name()); }
+  void SetUp() override {
+    dir_ = temp_dir(testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
   void TearDown() override { fs::remove_all(dir_); }
   // Writes `g`, reads it back and returns the InputError message, checking it names the file.
   std::string error_of(const Gadget& g) {
@@ -748,9 +762,10 @@ TEST(Checkpoint, ResolvePicksTheNewest) {
   const fs::path d = temp_dir("resolve");
   const fs::path ck = d / "checkpoints";
   fs::create_directories(ck);
-  for (std::uint64_t step : {10u, 200u, 9u, 1999u}) std::ofstream(ck / io::checkpoint_name(step)) << "x";
+  for (std::uint64_t step : {10u, 200u, 9u, 1999u})
+    std::ofstream(ck / io::checkpoint_name(step)) << "x";
   std::ofstream(ck / (io::checkpoint_name(5000) + ".tmp")) << "x";  // unfinished write: ignored
-  std::ofstream(ck / "snapshot_9999.hdf5") << "x";                 // not a checkpoint
+  std::ofstream(ck / "snapshot_9999.hdf5") << "x";                  // not a checkpoint
   std::ofstream(ck / "checkpoint_notes.txt") << "x";
   const fs::path newest = ck / io::checkpoint_name(1999);
   EXPECT_EQ(io::resolve_checkpoint(ck), newest);  // the checkpoints folder

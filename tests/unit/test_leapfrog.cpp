@@ -258,13 +258,15 @@ TEST(Timeline, RowsRoundTripAndRestartKeepsEarlierRows) {
   diag.abs_momentum = 7.0;
   {
     lf::Timeline t(f, -1);
-    for (std::uint64_t step = 0; step < 5; ++step) t.row(step, 0.1 * step, 0.1, diag, 1.5);
+    for (std::uint64_t step = 0; step < 5; ++step)
+      t.row(step, 0.1 * step, 0.1, diag, 1.5, 0.25 * step);
   }
   auto l = lines(f);
   ASSERT_EQ(l.size(), 6u);
-  EXPECT_EQ(l[0], "step,time,dt,E_kin,E_pot,E_therm,E_total,p_x,p_y,p_z,wall_s,sum_m_abs_v");
+  EXPECT_EQ(l[0],
+            "step,time,dt,E_kin,E_pot,E_therm,E_total,p_x,p_y,p_z,wall_s,sum_m_abs_v,E_clamp");
   const auto c = split(l[3]);
-  ASSERT_EQ(c.size(), 12u);
+  ASSERT_EQ(c.size(), 13u);
   EXPECT_EQ(c[0], "2");
   EXPECT_TRUE(same_bits(std::stod(c[1]), 0.1 * 2));
   EXPECT_TRUE(same_bits(std::stod(c[3]), diag.e_kin));
@@ -272,10 +274,11 @@ TEST(Timeline, RowsRoundTripAndRestartKeepsEarlierRows) {
   EXPECT_TRUE(same_bits(std::stod(c[6]), diag.e_total()));
   EXPECT_TRUE(same_bits(std::stod(c[7]), 1e-300));
   EXPECT_TRUE(same_bits(std::stod(c[11]), 7.0));
+  EXPECT_TRUE(same_bits(std::stod(c[12]), 0.5));
   // Restart after step 2: rows 0..2 kept, later ones dropped, new rows appended.
   {
     lf::Timeline t(f, 2);
-    t.row(3, 0.3, 0.1, diag, 2.0);
+    t.row(3, 0.3, 0.1, diag, 2.0, 0.0);
   }
   l = lines(f);
   ASSERT_EQ(l.size(), 5u);
@@ -311,7 +314,8 @@ bool schema_has_gravity_method() {
 }
 
 lf::RunConfig config(const fs::path& dir, std::vector<std::string> overrides) {
-  YAML::Node root = YAML::Load("ics: {file: ic.hdf5}\ntime: {end: 1, dt: 0.1}\ngravity: {softening: 0}\n");
+  YAML::Node root =
+      YAML::Load("ics: {file: ic.hdf5}\ntime: {end: 1, dt: 0.1}\ngravity: {softening: 0}\n");
   if (schema_has_gravity_method()) overrides.insert(overrides.begin(), "gravity.method=direct");
   return lf::parse_run_config(root, (dir / "run.yaml").string(), dir, overrides);
 }
@@ -340,10 +344,10 @@ class Run : public testing::Test {
 };
 
 struct KeplerResult {
-  double pos_err = 0;      // largest distance from the exact Kepler position at the end
-  double energy_err = 0;   // largest |E(t) - E(0)| / |E(0)| over the run
-  double momentum = 0;     // largest |p| / sum m|v| over the run
-  double e0 = 0;           // initial energy
+  double pos_err = 0;     // largest distance from the exact Kepler position at the end
+  double energy_err = 0;  // largest |E(t) - E(0)| / |E(0)| over the run
+  double momentum = 0;    // largest |p| / sum m|v| over the run
+  double e0 = 0;          // initial energy
 };
 
 // One period of a circular binary (masses 0.3 and 0.7, separation 1, G = 1: omega = 1, T = 2 pi)
@@ -364,8 +368,8 @@ KeplerResult kepler(const fs::path& d, int steps) {
   for (std::size_t i = 0; i < 2; ++i) {
     const std::size_t j = s.particles.id[i] - 1;  // the run reorders particles (Morton order)
     const double wx = p0.x[j] * std::cos(angle), wy = p0.x[j] * std::sin(angle);
-    r.pos_err = std::max(r.pos_err, std::hypot(s.particles.x[i] - wx, s.particles.y[i] - wy,
-                                               s.particles.z[i]));
+    r.pos_err = std::max(
+        r.pos_err, std::hypot(s.particles.x[i] - wx, s.particles.y[i] - wy, s.particles.z[i]));
   }
   const auto rows = timeline_numbers(c.out_dir / "timeline.csv");
   EXPECT_EQ(rows.size(), static_cast<std::size_t>(steps) + 1);  // step 0 and every step
@@ -418,8 +422,11 @@ TEST_F(Run, RestartFromCheckpointIsBitIdentical) {
                 {-0.3 * std::sin(a), 0.3 * std::cos(a), 0.01 * i});
   }
   mz::io::write_snapshot(d / "ic.hdf5", p, mz::io::WriteInfo{});
-  const std::vector<std::string> common = {"time.end=0.6", "time.dt=0.01", "gravity.softening=0.05",
-                                           "output.times=[0.255, 0.6]", "checkpoint.every_steps=20",
+  const std::vector<std::string> common = {"time.end=0.6",
+                                           "time.dt=0.01",
+                                           "gravity.softening=0.05",
+                                           "output.times=[0.255, 0.6]",
+                                           "checkpoint.every_steps=20",
                                            "checkpoint.keep=10"};
   auto with = [&](std::string out) {
     auto o = common;

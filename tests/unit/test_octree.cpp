@@ -42,7 +42,8 @@ Points make_points(std::size_t n, std::array<double, 3> L, unsigned seed) {
 TEST(Octree, NodesPartitionThePointsAndMomentsAdd) {
   const Points p = make_points(5000, {1, 1, 1}, 1);
   mz::Octree t;
-  mz::build_octree(t, p.x.data(), p.y.data(), p.z.data(), p.m.data(), p.x.size(), {0, 0, 0}, 1.0, 8);
+  mz::build_octree(t, p.x.data(), p.y.data(), p.z.data(), p.m.data(), p.x.size(), {0, 0, 0}, 1.0,
+                   8);
   // Root covers all; children partition their parent's range; leaves hold <= 8 (or one key).
   EXPECT_EQ(t.begin[0], 0u);
   EXPECT_EQ(t.end[0], p.x.size());
@@ -93,12 +94,15 @@ void check_queries(const Points& p, const mz::Periodicity& per, std::array<doubl
     }
     const double radius = max_radius * (0.05 + 0.95 * u(rng));
     std::vector<std::uint32_t> got;
-    const std::size_t n = mz::for_each_within(t, per, x, y, z, radius, stack,
-                                              [&](std::uint32_t j, double) { got.push_back(t.index[j]); });
+    const std::size_t n =
+        mz::for_each_within(t, per, x, y, z, radius, stack,
+                            [&](std::uint32_t j, double) { got.push_back(t.index[j]); });
     EXPECT_EQ(n, got.size());
     std::sort(got.begin(), got.end());
-    const auto want = mz::brute_within(p.x.data(), p.y.data(), p.z.data(), p.x.size(), per, x, y, z, radius);
-    ASSERT_EQ(got, want) << "query " << q << " at (" << x << ", " << y << ", " << z << ") r " << radius;
+    const auto want =
+        mz::brute_within(p.x.data(), p.y.data(), p.z.data(), p.x.size(), per, x, y, z, radius);
+    ASSERT_EQ(got, want) << "query " << q << " at (" << x << ", " << y << ", " << z << ") r "
+                         << radius;
     nonempty += want.empty() ? 0 : 1;
   }
   EXPECT_GT(nonempty, 200u);  // the comparison is not vacuous

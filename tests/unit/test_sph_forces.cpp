@@ -143,6 +143,8 @@ TEST(SphForces, AsymmetricEnergyEquationDoesNotCoolColdGasByItsHotNeighbours) {
   sph::compute_density(p, per, {});
   std::vector<double> ax, ay, az, du_sym, du_asym;
   sph::ForceParams f;
+  EXPECT_EQ(f.energy, sph::EnergyEquation::Asymmetric);  // the default (issue 14)
+  f.energy = sph::EnergyEquation::Symmetric;
   sph::compute_forces(p, per, f, ax, ay, az, du_sym);
   f.energy = sph::EnergyEquation::Asymmetric;
   sph::compute_forces(p, per, f, ax, ay, az, du_asym);

@@ -32,7 +32,8 @@ TEST(SphKernel, NormalisedToOne) {
   // Simpson's rule on piecewise polynomials of degree <= 9 with 2000 intervals (the M4 join at
   // q = 1/2 falls on a node): error far below 1e-10.
   for (auto t : kAll)
-    for (double H : {0.3, 1.0, 2.5}) EXPECT_NEAR(mass(t, H, 2000), 1.0, 1e-10) << sph::kernel_name(t);
+    for (double H : {0.3, 1.0, 2.5})
+      EXPECT_NEAR(mass(t, H, 2000), 1.0, 1e-10) << sph::kernel_name(t);
 }
 
 TEST(SphKernel, CompactSupportAndPositive) {
@@ -80,9 +81,12 @@ TEST(SphKernel, SmoothAtJoinsAndEdge) {
 
 TEST(SphKernel, CentralValues) {
   // W(0, H) = sigma / H^3 with w(0) = 1 for all three.
-  EXPECT_DOUBLE_EQ(sph::kernel_W(sph::KernelType::CubicSpline, 0.0, 2.0), 8.0 / std::numbers::pi / 8.0);
-  EXPECT_DOUBLE_EQ(sph::kernel_W(sph::KernelType::WendlandC2, 0.0, 1.0), 21.0 / (2 * std::numbers::pi));
-  EXPECT_DOUBLE_EQ(sph::kernel_W(sph::KernelType::WendlandC4, 0.0, 1.0), 495.0 / (32 * std::numbers::pi));
+  EXPECT_DOUBLE_EQ(sph::kernel_W(sph::KernelType::CubicSpline, 0.0, 2.0),
+                   8.0 / std::numbers::pi / 8.0);
+  EXPECT_DOUBLE_EQ(sph::kernel_W(sph::KernelType::WendlandC2, 0.0, 1.0),
+                   21.0 / (2 * std::numbers::pi));
+  EXPECT_DOUBLE_EQ(sph::kernel_W(sph::KernelType::WendlandC4, 0.0, 1.0),
+                   495.0 / (32 * std::numbers::pi));
 }
 
 TEST(SphKernel, Names) {

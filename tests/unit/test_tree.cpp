@@ -17,6 +17,7 @@
 #include <cstring>
 #include <limits>
 
+#include "multizoom/core/error.hpp"
 #include "multizoom/gravity/ewald.hpp"
 #include "tree_test_common.hpp"
 
@@ -25,7 +26,7 @@ using namespace treetest;
 
 namespace {
 
-constexpr std::size_t kN = 20000;      // particles of the accuracy tests
+constexpr std::size_t kN = 20000;       // particles of the accuracy tests
 constexpr std::size_t kTargets = 2000;  // of which this many are checked against direct summation
 
 struct Case {
@@ -46,8 +47,9 @@ Case measure(const gr::Params& p, const Cloud& c, const std::vector<std::size_t>
 }
 
 void print(const char* what, const Case& k) {
-  std::printf("  %-44s median %.3e  p99 %.3e  max %.3e  pot median %.3e  interactions/particle %.0f\n",
-              what, k.err.median, k.err.p99, k.err.max, k.err.pot_median, k.interactions);
+  std::printf(
+      "  %-44s median %.3e  p99 %.3e  max %.3e  pot median %.3e  interactions/particle %.0f\n",
+      what, k.err.median, k.err.p99, k.err.max, k.err.pot_median, k.interactions);
 }
 
 // The acceptance check of one isolated distribution at theta = 0.8 with quadrupoles, and the
@@ -78,13 +80,21 @@ void check_isolated(const char* name, const Cloud& c, double eps) {
 // ---------------------------------------------------------------------------------------------
 // Accuracy against direct summation, isolated.
 
-TEST(TreeIsolated, PlummerSphere) { check_isolated("Plummer", plummer(kN, 11), 0.01); }
+TEST(TreeIsolated, PlummerSphere) {
+  check_isolated("Plummer", plummer(kN, 11), 0.01);
+}
 
-TEST(TreeIsolated, UniformCube) { check_isolated("uniform cube", uniform_cube(kN, 12), 0.005); }
+TEST(TreeIsolated, UniformCube) {
+  check_isolated("uniform cube", uniform_cube(kN, 12), 0.005);
+}
 
-TEST(TreeIsolated, HernquistSphere) { check_isolated("Hernquist", hernquist(kN, 1.0, 13), 0.01); }
+TEST(TreeIsolated, HernquistSphere) {
+  check_isolated("Hernquist", hernquist(kN, 1.0, 13), 0.01);
+}
 
-TEST(TreeIsolated, Clumps) { check_isolated("clumps", clumps(kN, 14), 0.002); }
+TEST(TreeIsolated, Clumps) {
+  check_isolated("clumps", clumps(kN, 14), 0.002);
+}
 
 // The error must fall as the opening angle falls, on the same particles: theta 0.4 better than 0.8,
 // 0.8 better than 1.0, for the median and the 99th percentile (with quadrupoles and without).
@@ -161,7 +171,8 @@ TEST(TreeIsolated, RelativeCriterionToleranceControlsTheError) {
   const Result first = self_gravity(tree, c);
   const Result again = self_gravity(tree, c, &first);
   const Errors e = errors(again, idx, ref);
-  std::printf("  relative 1e-3 with previous accelerations: median %.3e p99 %.3e\n", e.median, e.p99);
+  std::printf("  relative 1e-3 with previous accelerations: median %.3e p99 %.3e\n", e.median,
+              e.p99);
   EXPECT_LT(e.p99, 1e-3);
 }
 
@@ -170,7 +181,8 @@ TEST(TreeIsolated, RelativeCriterionToleranceControlsTheError) {
 
 namespace {
 
-void check_periodic(const char* name, const Cloud& c, double eps, double median_bound, double p99_bound) {
+void check_periodic(const char* name, const Cloud& c, double eps, double median_bound,
+                    double p99_bound) {
   const gr::Params p = tree_params(1.0, eps, 0.8, true, 1.0);
   const auto idx = sample(c.size(), 500, 9);
   const Result ref = direct_on_subset(p, c, idx);
@@ -185,7 +197,9 @@ void check_periodic(const char* name, const Cloud& c, double eps, double median_
 
 // The issue's periodic acceptance: theta = 0.8 with quadrupoles, median below 1%, 99th percentile
 // below 5%, on a clustered periodic distribution (clumps straddle the faces of the box).
-TEST(TreePeriodic, ClusteredBox) { check_periodic("clumps", clumps(10000, 41, 1.0), 0.002, 1e-2, 5e-2); }
+TEST(TreePeriodic, ClusteredBox) {
+  check_periodic("clumps", clumps(10000, 41, 1.0), 0.002, 1e-2, 5e-2);
+}
 
 // A uniform random box is the hard case for relative errors: the accelerations are only the
 // Poisson fluctuations of the density (here |a| ~ 0.25 against ~1 at the edge of an isolated cube
@@ -194,8 +208,8 @@ TEST(TreePeriodic, ClusteredBox) { check_periodic("clumps", clumps(10000, 41, 1.
 // (measured: median 2-3%, 99th percentile 15-20%) without anything being wrong; two checks instead:
 //  - the absolute error of the periodic tree is that of an isolated tree walking the same
 //    surroundings: the box replicated 3 x 3 x 3 times, errors on the central copy against direct
-//    summation of the replicas (measured ratio of medians ~0.95; required: below 1.3, so the images,
-//    the Ewald correction and the per-node image shifts add no error of their own);
+//    summation of the replicas (measured ratio of medians ~0.95; required: below 1.3, so the
+//    images, the Ewald correction and the per-node image shifts add no error of their own);
 //  - at theta = 0.5 the issue's periodic thresholds hold (median below 1%, 99th below 5%).
 TEST(TreePeriodic, UniformRandomBox) {
   const Cloud c = uniform_cube(5000, 42);
@@ -219,7 +233,8 @@ TEST(TreePeriodic, UniformRandomBox) {
   for (int i = -1; i <= 1; ++i)
     for (int j = -1; j <= 1; ++j)
       for (int l = -1; l <= 1; ++l)
-        for (std::size_t n = 0; n < c.size(); ++n) big.add(c.x[n] + i, c.y[n] + j, c.z[n] + l, c.m[n]);
+        for (std::size_t n = 0; n < c.size(); ++n)
+          big.add(c.x[n] + i, c.y[n] + j, c.z[n] + l, c.m[n]);
   std::vector<std::size_t> central;
   for (std::size_t i : idx) central.push_back(13 * c.size() + i);  // copy (0, 0, 0)
   const gr::Params iso = tree_params(1.0, 0.002, 0.8, true);
@@ -230,8 +245,8 @@ TEST(TreePeriodic, UniformRandomBox) {
   std::printf("uniform periodic box, N = 5000:\n");
   print("theta 0.8, quadrupole", k);
   print("theta 0.5, quadrupole", half);
-  std::printf("  median |da| at theta 0.8: periodic %.3e, isolated 27 replicas %.3e\n", periodic_abs,
-              isolated_abs);
+  std::printf("  median |da| at theta 0.8: periodic %.3e, isolated 27 replicas %.3e\n",
+              periodic_abs, isolated_abs);
   EXPECT_LT(periodic_abs, 1.3 * isolated_abs);
   EXPECT_LT(half.err.median, 1e-2);
   EXPECT_LT(half.err.p99, 5e-2);
@@ -482,11 +497,11 @@ TEST(TreeEdgeCases, TwoParticlesAreNewtonian) {
 }
 
 // Two particles close together in a periodic box: Newton plus the images and background. Near
-// a mass the correction is the field of the uniform negative background, f = +(4 pi / 3) G m r / L^3
-// (the images' field vanishes at first order by cubic symmetry; see test_ewald), so
-// a_0 = G m d / d^3 - (4 pi / 3) G m d (d = x_1 - x_0): here 1e4 and 0.04. The pair is summed in
-// single precision about the group centre (relative 2e-7 of 1e4, i.e. 2e-3); the bound 5e-3 is
-// well below the correction itself, which must therefore be present with the right sign.
+// a mass the correction is the field of the uniform negative background, f = +(4 pi / 3) G m r /
+// L^3 (the images' field vanishes at first order by cubic symmetry; see test_ewald), so a_0 = G m d
+// / d^3 - (4 pi / 3) G m d (d = x_1 - x_0): here 1e4 and 0.04. The pair is summed in single
+// precision about the group centre (relative 2e-7 of 1e4, i.e. 2e-3); the bound 5e-3 is well below
+// the correction itself, which must therefore be present with the right sign.
 TEST(TreeEdgeCases, PeriodicClosePairIsNewtonPlusBackground) {
   Cloud c;
   c.add(0.5, 0.5, 0.5, 1.0);
@@ -520,4 +535,84 @@ TEST(TreeEdgeCases, CoincidentParticles) {
     EXPECT_NEAR(r.az[i], 0.0, 1e-6);
   }
   EXPECT_NEAR(r.ax[40], -g, 1e-5);  // total mass 1 at distance 1
+}
+
+// ---------------------------------------------------------------------------------------------
+// Scale-free single precision (issue 14): the same Hernquist galaxy (2000 particles, a = 1, eps
+// 0.02, theta 0.8) in idealised units (G = M = a = 1), in cgs units (1e11 Msun within 30 kpc,
+// the kernels' raw numbers would overflow float: M = 2e44 g) and at tiny scales (1e-9, masses
+// 1e-20). The kernels see positions and masses in the root cell's units, so the physical
+// accelerations must agree to 1e-6 (float rounding of the same normalised numbers: identical but
+// for 1-ulp differences of the scaled doubles); the cgs ones are also checked against direct
+// summation in double precision (the tree's own error at theta 0.8: median below 1e-2).
+namespace {
+
+struct UnitSystem {
+  const char* name;
+  double L, M, G;  // length and mass of the idealised unit, and G, in the system
+};
+
+Result hernquist_in(const UnitSystem& u, const Cloud& c0, Cloud* out = nullptr) {
+  Cloud c;
+  for (std::size_t i = 0; i < c0.size(); ++i)
+    c.add(c0.x[i] * u.L, c0.y[i] * u.L, c0.z[i] * u.L, c0.m[i] * u.M);
+  gr::TreeSolver tree(tree_params(u.G, 0.02 * u.L, 0.8, true));
+  Result r = self_gravity(tree, c);
+  if (out) *out = c;
+  return r;
+}
+
+}  // namespace
+
+TEST(TreeScaleFree, SameAccelerationsInThreeUnitSystems) {
+  const Cloud c0 = hernquist(2000, 1.0, 77);
+  const double kpc = 3.0856775814913673e21, msun = 1.98841e33, G_cgs = 6.6743e-8;
+  const UnitSystem unit{"idealised", 1.0, 1.0, 1.0};
+  const UnitSystem cgs{"cgs", 30.0 * kpc / 10.0, 1e11 * msun, G_cgs};  // a = 3 kpc
+  const UnitSystem tiny{"tiny", 1e-9, 1e-20, 1.0};
+  const Result ref = hernquist_in(unit, c0);
+  for (const UnitSystem& u : {cgs, tiny}) {
+    Cloud c;
+    const Result r = hernquist_in(u, c0, &c);
+    const double ascale = u.G * u.M / (u.L * u.L), pscale = u.G * u.M / u.L;
+    double worst = 0, worst_pot = 0;
+    for (std::size_t i = 0; i < c0.size(); ++i) {
+      const double dx = r.ax[i] / ascale - ref.ax[i], dy = r.ay[i] / ascale - ref.ay[i],
+                   dz = r.az[i] / ascale - ref.az[i];
+      const double a =
+          std::sqrt(ref.ax[i] * ref.ax[i] + ref.ay[i] * ref.ay[i] + ref.az[i] * ref.az[i]);
+      ASSERT_TRUE(std::isfinite(r.ax[i]) && std::isfinite(r.pot[i])) << u.name << " " << i;
+      worst = std::max(worst, std::sqrt(dx * dx + dy * dy + dz * dz) / a);
+      worst_pot =
+          std::max(worst_pot, std::abs(r.pot[i] / pscale - ref.pot[i]) / std::abs(ref.pot[i]));
+    }
+    std::printf(
+        "%s units: largest relative difference from idealised units: acceleration %.2e, "
+        "potential %.2e\n",
+        u.name, worst, worst_pot);
+    EXPECT_LT(worst, 1e-6) << u.name;
+    EXPECT_LT(worst_pot, 1e-6) << u.name;
+    if (u.name == cgs.name) {
+      const auto idx = sample(c.size(), 200, 5);
+      const Errors e =
+          errors(r, idx, direct_on_subset(tree_params(u.G, 0.02 * u.L, 0.8, true), c, idx));
+      std::printf("cgs units against direct summation: median %.2e, 99th percentile %.2e\n",
+                  e.median, e.p99);
+      EXPECT_LT(e.median, 1e-2);
+    }
+  }
+}
+
+// A particle far beyond the softening's single-precision range (one at 1e20 among others near
+// 0.5, eps = 0.01): the tree refuses with an error naming the softening instead of NaNs.
+TEST(TreeScaleFree, RefusesARangeBeyondSinglePrecision) {
+  Cloud c = uniform_cube(100, 3);
+  c.add(1e20, 0.5, 0.5, 0.01);
+  gr::TreeSolver tree(tree_params(1.0, 0.01, 0.8, true));
+  try {
+    (void)self_gravity(tree, c);
+    FAIL() << "no error";
+  } catch (const multizoom::RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("gravity.softening"), std::string::npos) << e.what();
+  }
 }

@@ -41,8 +41,8 @@ struct Row {
 
 void print_table(const char* title, const std::vector<Row>& rows, bool with_pot) {
   std::printf("\n%s\n", title);
-  std::printf("  %-40s %10s %10s %10s %10s %10s %14s\n", "configuration", "median", "p99", "rms", "max",
-              with_pot ? "pot median" : "", "interactions");
+  std::printf("  %-40s %10s %10s %10s %10s %10s %14s\n", "configuration", "median", "p99", "rms",
+              "max", with_pot ? "pot median" : "", "interactions");
   for (const Row& r : rows) {
     std::printf("  %-40s %9.4f%% %9.4f%% %9.4f%% %9.4f%%", r.label.c_str(), 100 * r.err.median,
                 100 * r.err.p99, 100 * r.err.rms, 100 * r.err.max);
@@ -58,8 +58,8 @@ void print_table(const char* title, const std::vector<Row>& rows, bool with_pot)
 // Tree self-gravity of `c` with `p` (and, when given, the previous accelerations), its errors on
 // particles `idx` against `ref`.
 Row tree_row(const std::string& label, const gr::Params& p, const Cloud& c,
-             const std::vector<std::size_t>& idx, const Result& ref, const Result* previous = nullptr,
-             Result* out = nullptr) {
+             const std::vector<std::size_t>& idx, const Result& ref,
+             const Result* previous = nullptr, Result* out = nullptr) {
   gr::TreeSolver tree(p);
   Result r = self_gravity(tree, c, previous);
   const auto& st = tree.stats();
@@ -126,7 +126,8 @@ TEST(TreeAccuracy, HernquistN1e5) {
     p.tolerance = tol;
     rows.push_back(tree_row("relative " + std::to_string(tol).substr(0, 6), p, c, idx, ref));
   }
-  print_table("Hernquist N = 1e5, eps = 0.01 a, isolated, vs direct summation on 2000 particles", rows, true);
+  print_table("Hernquist N = 1e5, eps = 0.01 a, isolated, vs direct summation on 2000 particles",
+              rows, true);
   const Row& r = find(rows, "theta 0.8 quadrupole");
   EXPECT_LT(r.err.median, 2.5e-3);
   EXPECT_LT(r.err.p99, 1e-2);
@@ -176,9 +177,11 @@ TEST(TreeAccuracy, Lambs30kIsolated) {
   const Lambs l = read_lambs();
   const auto idx = sample(l.c.size(), l.c.size(), 0);
   const std::vector<Row> rows = geometric_rows(tree_params(1.0, 0.0, 0.8, true), l.c, idx, l.iso);
-  print_table("lambs30k isolated, eps = 0, vs the reference accelerations (30000 particles)", rows, false);
-  std::printf("  plain Barnes-Hut at theta 0.8 (data set README): monopole RMS 2.9%% p99 9.2%%; quadrupole "
-              "RMS 1.0%% p99 3.4%%\n");
+  print_table("lambs30k isolated, eps = 0, vs the reference accelerations (30000 particles)", rows,
+              false);
+  std::printf(
+      "  plain Barnes-Hut at theta 0.8 (data set README): monopole RMS 2.9%% p99 9.2%%; quadrupole "
+      "RMS 1.0%% p99 3.4%%\n");
   const Row& r = find(rows, "theta 0.8 quadrupole");
   EXPECT_LT(r.err.median, 2.5e-3);
   EXPECT_LT(r.err.rms, 1e-2);
@@ -195,8 +198,8 @@ TEST(TreeAccuracy, Lambs30kPeriodic) {
   p.opening = gr::Opening::Relative;
   p.tolerance = 0.005;
   rows.push_back(tree_row("relative 0.005", p, l.c, idx, l.per));
-  print_table("lambs30k periodic, eps = 0, vs the reference Ewald accelerations (30000 particles)", rows,
-              false);
+  print_table("lambs30k periodic, eps = 0, vs the reference Ewald accelerations (30000 particles)",
+              rows, false);
   const Row& r = find(rows, "theta 0.8 quadrupole");
   EXPECT_LT(r.err.median, 1e-2);
   EXPECT_LT(r.err.p99, 5e-2);
@@ -237,20 +240,25 @@ TEST(TreeAccuracy, Gadget4BoxZ0) {
   ps.opening = gr::Opening::Relative;
   ps.tolerance = 0.005;
   Result first_spline;
-  rows.push_back(tree_row("spline: relative 0.005 (no previous)", ps, c, idx, ref_spline, nullptr, &first_spline));
-  rows.push_back(tree_row("spline: relative 0.005 (previous)", ps, c, idx, ref_spline, &first_spline));
-  print_table("GADGET-4 z = 0 box (32768 particles, L = 20, eps = 0.025), periodic, vs periodic direct "
-              "summation on 300 particles",
-              rows, false);
-  std::printf("  GADGET-4 on this box: relative 0.005 median 0.29%% p99 0.76%%; theta 0.7 median 1.0%% "
-              "p99 7.0%%\n");
+  rows.push_back(tree_row("spline: relative 0.005 (no previous)", ps, c, idx, ref_spline, nullptr,
+                          &first_spline));
+  rows.push_back(
+      tree_row("spline: relative 0.005 (previous)", ps, c, idx, ref_spline, &first_spline));
+  print_table(
+      "GADGET-4 z = 0 box (32768 particles, L = 20, eps = 0.025), periodic, vs periodic direct "
+      "summation on 300 particles",
+      rows, false);
+  std::printf(
+      "  GADGET-4 on this box: relative 0.005 median 0.29%% p99 0.76%%; theta 0.7 median 1.0%% "
+      "p99 7.0%%\n");
   const Row& g = find(rows, "theta 0.8 quadrupole");
   EXPECT_LT(g.err.median, 1e-2);
   EXPECT_LT(g.err.p99, 5e-2);
   EXPECT_LT(find(rows, "spline: theta 0.8 quadrupole").err.median, 1e-2);
   EXPECT_LT(find(rows, "spline: theta 0.8 quadrupole").err.p99, 5e-2);
-  for (const char* label : {"relative 0.005 (no previous accel)", "relative 0.005 (previous accel)",
-                            "spline: relative 0.005 (no previous)", "spline: relative 0.005 (previous)"}) {
+  for (const char* label :
+       {"relative 0.005 (no previous accel)", "relative 0.005 (previous accel)",
+        "spline: relative 0.005 (no previous)", "spline: relative 0.005 (previous)"}) {
     const Row& r = find(rows, label);
     EXPECT_LE(r.err.median, 2.9e-3) << label;
     EXPECT_LE(r.err.p99, 7.6e-3) << label;

@@ -51,7 +51,8 @@ inline Cloud plummer(std::size_t n, std::uint64_t seed) {
   p.seed = seed;
   const auto parts = multizoom::ics::make_plummer(p);
   Cloud c;
-  for (std::size_t i = 0; i < parts.size(); ++i) c.add(parts.x[i], parts.y[i], parts.z[i], parts.mass[i]);
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    c.add(parts.x[i], parts.y[i], parts.z[i], parts.mass[i]);
   return c;
 }
 
@@ -148,8 +149,8 @@ inline Result run(const gr::Solver& s, const Cloud& src, const std::vector<doubl
     r.ay = previous->ay;
     r.az = previous->az;
   }
-  gr::Targets t{tx.data(), ty.data(), tz.data(), r.ax.data(), r.ay.data(), r.az.data(),
-                r.pot.data(), n, same, previous != nullptr};
+  gr::Targets t{tx.data(),   ty.data(),    tz.data(), r.ax.data(), r.ay.data(),
+                r.az.data(), r.pot.data(), n,         same,        previous != nullptr};
   s.compute(src.sources(), t);
   return r;
 }
@@ -178,7 +179,8 @@ inline std::vector<std::size_t> sample(std::size_t n, std::size_t count, std::ui
 /// targets. A target then also meets its own source at distance 0: with softening eps > 0 that adds
 /// no force (the displacement is exactly zero) and -G m / eps to the potential, removed here.
 /// (eps = 0 is not allowed here: the self pair would be 0/0.)
-inline Result direct_on_subset(const gr::Params& p, const Cloud& c, const std::vector<std::size_t>& idx) {
+inline Result direct_on_subset(const gr::Params& p, const Cloud& c,
+                               const std::vector<std::size_t>& idx) {
   gr::DirectSummation direct(p);
   std::vector<double> tx, ty, tz;
   for (std::size_t i : idx) {
@@ -202,7 +204,7 @@ inline double quantile(std::vector<double> v, double q) {
 
 struct Errors {
   double median = 0, p99 = 0, max = 0, rms = 0;  // relative acceleration error |da| / |a|
-  double pot_median = 0, pot_p99 = 0;   // relative potential error |dphi| / |phi|
+  double pot_median = 0, pot_p99 = 0;            // relative potential error |dphi| / |phi|
 };
 
 /// Errors of `test` on particles `idx` (test is indexed by particle, ref by position in idx).
@@ -210,8 +212,10 @@ inline Errors errors(const Result& test, const std::vector<std::size_t>& idx, co
   std::vector<double> ea, ep;
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const std::size_t i = idx[k];
-    const double dx = test.ax[i] - ref.ax[k], dy = test.ay[i] - ref.ay[k], dz = test.az[i] - ref.az[k];
-    const double a = std::sqrt(ref.ax[k] * ref.ax[k] + ref.ay[k] * ref.ay[k] + ref.az[k] * ref.az[k]);
+    const double dx = test.ax[i] - ref.ax[k], dy = test.ay[i] - ref.ay[k],
+                 dz = test.az[i] - ref.az[k];
+    const double a =
+        std::sqrt(ref.ax[k] * ref.ax[k] + ref.ay[k] * ref.ay[k] + ref.az[k] * ref.az[k]);
     ea.push_back(std::sqrt(dx * dx + dy * dy + dz * dz) / a);
     ep.push_back(std::abs(test.pot[i] - ref.pot[k]) / std::abs(ref.pot[k]));
   }

@@ -30,8 +30,8 @@ struct Key {
   bool optional = false;            ///< may be absent without a default
   double min = -std::numeric_limits<double>::infinity();  ///< smallest allowed number
   double max = std::numeric_limits<double>::infinity();   ///< largest allowed number
-  bool min_exclusive = false;       ///< the minimum itself is not allowed
-  std::string help;                 ///< one line for documentation and messages
+  bool min_exclusive = false;                             ///< the minimum itself is not allowed
+  std::string help;  ///< one line for documentation and messages
 };
 
 /// A key with a default (`dflt` as YAML text) or, when `dflt` is empty, an optional key without

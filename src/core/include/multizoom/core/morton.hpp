@@ -1,6 +1,7 @@
 #pragma once
-/// Morton (Z-order) keys: 21 bits per dimension interleaved into 63 bits. Used to order particles in
-/// memory so that neighbours in space are neighbours in memory (the tree of gravity builds on it).
+/// Morton (Z-order) keys: 21 bits per dimension interleaved into 63 bits. Used to order particles
+/// in memory so that neighbours in space are neighbours in memory (the tree of gravity builds on
+/// it).
 #include <array>
 #include <cstdint>
 #include <vector>

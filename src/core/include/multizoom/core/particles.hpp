@@ -17,20 +17,20 @@ inline constexpr int kNumTypes = 6;
 
 /// Particle state as structure of arrays; all arrays always have size().
 struct Particles {
-  std::vector<double> x, y, z;     ///< positions (internal length units)
-  std::vector<double> vx, vy, vz;  ///< velocities (internal velocity units)
-  std::vector<double> ax, ay, az;  ///< gravitational accelerations of the last force computation
-  std::vector<double> pot;         ///< gravitational potential of the last force computation
-  std::vector<double> mass;        ///< masses (internal mass units)
-  std::vector<double> u;           ///< gas: internal energy per unit mass (0 for other species)
-  std::vector<double> rho;         ///< gas: density (0 until computed, or as read)
-  std::vector<double> hsml;        ///< gas: smoothing length (0 until computed, or as read)
+  std::vector<double> x, y, z;        ///< positions (internal length units)
+  std::vector<double> vx, vy, vz;     ///< velocities (internal velocity units)
+  std::vector<double> ax, ay, az;     ///< gravitational accelerations of the last force computation
+  std::vector<double> pot;            ///< gravitational potential of the last force computation
+  std::vector<double> mass;           ///< masses (internal mass units)
+  std::vector<double> u;              ///< gas: internal energy per unit mass (0 for other species)
+  std::vector<double> rho;            ///< gas: density (0 until computed, or as read)
+  std::vector<double> hsml;           ///< gas: smoothing length (0 until computed, or as read)
   std::vector<double> hax, hay, haz;  ///< gas: hydrodynamic accelerations of the last computation
-  std::vector<double> dudt;        ///< gas: du/dt of the last hydrodynamic computation
-  std::vector<std::uint64_t> id;   ///< unique particle IDs
+  std::vector<double> dudt;           ///< gas: du/dt of the last hydrodynamic computation
+  std::vector<std::uint64_t> id;      ///< unique particle IDs
   std::vector<std::uint64_t> parent_id;  ///< ID of the particle this one was split from (0: none)
-  std::vector<std::uint8_t> type;  ///< GADGET particle type (Species)
-  std::vector<std::uint8_t> phase; ///< gas phase: 0 warm, 1 cold (0 for other species)
+  std::vector<std::uint8_t> type;        ///< GADGET particle type (Species)
+  std::vector<std::uint8_t> phase;       ///< gas phase: 0 warm, 1 cold (0 for other species)
 
   /// Number of particles.
   std::size_t size() const { return x.size(); }
@@ -48,24 +48,25 @@ struct Particles {
 /// A double-precision array of Particles with its name: generic code (resize, permute,
 /// checkpoints) iterates over this list so that a new array cannot be forgotten.
 struct DoubleField {
-  const char* name;                         ///< name in checkpoints
-  std::vector<double> Particles::*member;   ///< the array
+  const char* name;                        ///< name in checkpoints
+  std::vector<double> Particles::*member;  ///< the array
 };
 
 /// Every double array of Particles.
 inline constexpr DoubleField kDoubleFields[] = {
-    {"x", &Particles::x},     {"y", &Particles::y},     {"z", &Particles::z},
-    {"vx", &Particles::vx},   {"vy", &Particles::vy},   {"vz", &Particles::vz},
-    {"ax", &Particles::ax},   {"ay", &Particles::ay},   {"az", &Particles::az},
+    {"x", &Particles::x},     {"y", &Particles::y},       {"z", &Particles::z},
+    {"vx", &Particles::vx},   {"vy", &Particles::vy},     {"vz", &Particles::vz},
+    {"ax", &Particles::ax},   {"ay", &Particles::ay},     {"az", &Particles::az},
     {"pot", &Particles::pot}, {"mass", &Particles::mass}, {"u", &Particles::u},
     {"rho", &Particles::rho}, {"hsml", &Particles::hsml}, {"hax", &Particles::hax},
     {"hay", &Particles::hay}, {"haz", &Particles::haz},   {"dudt", &Particles::dudt}};
 
 /// Totals of a particle set: energies use the potential stored in the particles.
 struct Diagnostics {
-  double e_kin = 0, e_pot = 0, e_therm = 0;  ///< kinetic, potential (1/2 sum m phi), thermal (sum m u)
-  std::array<double, 3> momentum{};          ///< total momentum
-  double abs_momentum = 0;                   ///< sum of m |v|, the scale for momentum errors
+  double e_kin = 0, e_pot = 0,
+         e_therm = 0;                ///< kinetic, potential (1/2 sum m phi), thermal (sum m u)
+  std::array<double, 3> momentum{};  ///< total momentum
+  double abs_momentum = 0;           ///< sum of m |v|, the scale for momentum errors
   double e_total() const { return e_kin + e_pot + e_therm; }  ///< total energy
 };
 

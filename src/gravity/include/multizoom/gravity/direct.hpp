@@ -1,7 +1,7 @@
 #pragma once
-/// Direct summation with Plummer (or cubic-spline) softening: O(N_sources x N_targets), OpenMP over targets,
-/// vectorised over sources, double precision. The reference against which the tree is tested.
-/// In a periodic cube every pair takes the nearest image (Plummer-softened) plus the Ewald
+/// Direct summation with Plummer (or cubic-spline) softening: O(N_sources x N_targets), OpenMP over
+/// targets, vectorised over sources, double precision. The reference against which the tree is
+/// tested. In a periodic cube every pair takes the nearest image (Plummer-softened) plus the Ewald
 /// correction interpolated from the table; the particle's own images and the background add the
 /// self-potential G m xi / L (xi = 2.8372975).
 #include <memory>

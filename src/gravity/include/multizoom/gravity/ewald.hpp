@@ -11,9 +11,9 @@ namespace multizoom::gravity {
 
 /// Potential, force and force gradient at one displacement.
 struct EwaldValue {
-  double pot = 0;                  ///< potential (negative near the mass)
-  std::array<double, 3> f{};       ///< force per unit mass on a target at displacement r
-  std::array<double, 6> J{};       ///< d f_a / d r_b: xx, xy, xz, yy, yz, zz
+  double pot = 0;             ///< potential (negative near the mass)
+  std::array<double, 3> f{};  ///< force per unit mass on a target at displacement r
+  std::array<double, 6> J{};  ///< d f_a / d r_b: xx, xy, xz, yy, yz, zz
 };
 
 /// The full periodic field of a unit mass at the origin, at displacement r (unit box), by Ewald

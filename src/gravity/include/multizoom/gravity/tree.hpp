@@ -16,9 +16,9 @@ struct TreeStats {
   double build_s = 0;  ///< wall seconds: sort, octree, moments, groups
   double walk_s = 0;   ///< wall seconds: walks, kernels and the Ewald correction
   double ewald_s = 0;  ///< of walk_s, the Ewald correction (thread seconds / threads)
-  std::uint64_t cell_interactions = 0;           ///< target-node interactions
-  std::uint64_t particle_interactions = 0;       ///< target-particle interactions
-  std::uint64_t nodes = 0, groups = 0;           ///< tree size
+  std::uint64_t cell_interactions = 0;      ///< target-node interactions
+  std::uint64_t particle_interactions = 0;  ///< target-particle interactions
+  std::uint64_t nodes = 0, groups = 0;      ///< tree size
 };
 
 /// The tree solver.

@@ -11,12 +11,12 @@ namespace multizoom::ics {
 
 /// Parameters of a Plummer sphere.
 struct PlummerParams {
-  std::uint64_t n = 1024;       ///< particle count
-  double mass = 1.0;            ///< total mass M
+  std::uint64_t n = 1024;                    ///< particle count
+  double mass = 1.0;                         ///< total mass M
   double scale_radius = 0.5890486225480862;  ///< Plummer scale a (3 pi / 16: Henon units)
-  double truncation = 20.0;     ///< particles sampled only inside truncation * a
-  double G = 1.0;               ///< Newton's constant
-  std::uint64_t seed = 1;       ///< random seed
+  double truncation = 20.0;                  ///< particles sampled only inside truncation * a
+  double G = 1.0;                            ///< Newton's constant
+  std::uint64_t seed = 1;                    ///< random seed
 };
 
 /// The `plummer` section of `multizoom ic plummer`.

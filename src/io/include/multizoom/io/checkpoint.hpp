@@ -1,6 +1,7 @@
 #pragma once
 /// Checkpoints: the complete state of a run in full precision (HDF5), so that a restarted run ends
 /// bit for bit where an unbroken one would. Written atomically.
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -18,8 +19,9 @@ struct RunState {
   std::uint64_t next_output = 0;  ///< index into the sorted output times of the next snapshot
   double wall_s = 0.0;            ///< wall seconds spent so far (for timeline continuity)
   std::int64_t threads = 1;       ///< OpenMP threads of the run (bit-for-bit needs the same count)
-  double step_limit = 0.0;        ///< adaptive step limit from the last force computation (inf: none)
-  std::string config_yaml;        ///< the configuration used, as YAML text
+  double step_limit =
+      INFINITY;             ///< adaptive step limit from the last force computation (inf: none)
+  std::string config_yaml;  ///< the configuration used, as YAML text
   /// Named counters of components that keep state across steps (e.g. the zoom replay's next
   /// particle ID and inflow totals), restored as they were.
   std::vector<std::pair<std::string, double>> counters;

@@ -13,6 +13,11 @@
 
 namespace multizoom::io {
 
+/// Call first in a program that writes files: HDF5 then registers no exit handler. After a lost
+/// write (a full disk) the library cannot close the damaged file, and its exit handler would crash
+/// trying again instead of letting the process exit with its error status.
+void prepare_hdf5();
+
 /// Header and unit information of a snapshot file.
 struct SnapshotInfo {
   double time = 0.0;                           ///< /Header/Time

@@ -16,7 +16,10 @@ Particles load_initial_conditions(const RunConfig& c, std::array<double, 3>& box
 
 /// Runs from the initial conditions, or from `restart` (a resolved checkpoint file). Writes into
 /// c.out_dir: used_parameters.yaml, timeline.csv, snapshot_NNNN.hdf5, checkpoints/. Returns the
-/// number of steps taken by this invocation. Throws InputError (bad input) or RunError.
-long long run(const RunConfig& c, const std::optional<std::filesystem::path>& restart);
+/// number of steps taken by this invocation. Takes the output folder's lock (OutputLock) unless
+/// `output_locked` says that the caller holds it. Stops with RunError, naming the step, particle
+/// and field, when the state becomes non-finite. Throws InputError (bad input) or RunError.
+long long run(const RunConfig& c, const std::optional<std::filesystem::path>& restart,
+              bool output_locked = false);
 
 }  // namespace multizoom::leapfrog

@@ -44,11 +44,21 @@ struct RunConfig {
   double checkpoint_seconds = 0.0;           ///< checkpoint.every_seconds (0: off)
   std::int64_t checkpoint_keep = 2;          ///< checkpoint.keep (newest kept)
   std::int64_t threads = 0;                  ///< threads (0: OpenMP default)
-  YAML::Node used;                           ///< the complete configuration actually used
+  double energy_warning = 0.01;  ///< diagnostics.energy_warning (relative drift; 0: off)
+  YAML::Node used;               ///< the complete configuration actually used
 };
 
 /// The schema of every section `multizoom run` accepts.
 config::Schema run_schema();
+
+/// A step must advance the time by at least this fraction of the largest |time| of the run.
+inline constexpr double kMinStepFraction = 1e-10;
+/// The most steps a run may take (2^40, beyond any real run; step counts stay exact in doubles).
+inline constexpr double kMaxSteps = 1099511627776.0;
+
+/// Refuses time grids that never end: non-finite values, steps that t + dt rounds away
+/// (kMinStepFraction) and more than kMaxSteps steps. Throws InputError naming time.dt.
+void check_time_grid(double t_begin, double t_end, double dt, const std::string& origin);
 
 /// The schema `multizoom accel` validates against: the run schema with nothing required (it reads
 /// only the gravity, box and units sections).

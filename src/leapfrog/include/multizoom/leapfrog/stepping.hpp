@@ -27,7 +27,9 @@ struct TimeGrid {
   /// Index of the first output time not yet reached at time t (outputs.size() when none).
   std::size_t next_output(double t) const;
   /// True when output i is due at time t.
-  bool output_due(std::size_t i, double t) const { return i < outputs.size() && outputs[i] <= t + tol(); }
+  bool output_due(std::size_t i, double t) const {
+    return i < outputs.size() && outputs[i] <= t + tol();
+  }
   /// Estimated number of steps from t to the end.
   long long steps_left(double t) const;
 };

@@ -9,7 +9,8 @@
 namespace multizoom::leapfrog {
 
 /// Writer of timeline.csv (columns step,time,dt,E_kin,E_pot,E_therm,E_total,p_x,p_y,p_z,wall_s,
-/// sum_m_abs_v). Values are printed with 17 significant digits, so they round-trip exactly.
+/// sum_m_abs_v,E_clamp; E_clamp: the thermal energy created since the start by clamping negative
+/// internal energies at zero). Values are printed with 17 significant digits (round-trip exact).
 class Timeline {
  public:
   /// Opens `file` fresh, or, when `restart_step` >= 0, keeps the rows of steps <= restart_step of
@@ -19,11 +20,13 @@ class Timeline {
   Timeline(const Timeline&) = delete;
   Timeline& operator=(const Timeline&) = delete;
   /// Appends one row.
-  void row(std::uint64_t step, double time, double dt, const Diagnostics& d, double wall_s);
-  /// Flushes buffered rows to disk.
+  void row(std::uint64_t step, double time, double dt, const Diagnostics& d, double wall_s,
+           double e_clamp);
+  /// Flushes buffered rows to disk; throws RunError (with the system's error text) on failure.
   void flush();
 
  private:
+  std::filesystem::path file_;
   std::FILE* f_ = nullptr;
 };
 

@@ -25,9 +25,11 @@ struct Octree {
   std::vector<double> delta;             // |centre of mass - cell centre|
   // traceless Q = sum m (3 s s - s^2 I): xx xy xz yy yz zz
   std::vector<std::array<double, 6>> quad;
-  std::vector<double> trace2;               // sum m s^2 about the centre of mass
-  std::vector<std::array<float, 6>> quadf;  // quad in single precision, for the interaction lists
-  std::vector<std::int32_t> first_child;    // -1 for a leaf
+  std::vector<double> trace2;  // sum m s^2 about the centre of mass
+  // quad / (mass[0] size^2) in single precision, for the interaction lists: the root's mass and
+  // side as units keep it finite whatever the unit system
+  std::vector<std::array<float, 6>> quadf;
+  std::vector<std::int32_t> first_child;  // -1 for a leaf
   std::vector<std::uint8_t> n_child;
   std::vector<std::uint32_t> begin, end;  // particle range in Morton order
 

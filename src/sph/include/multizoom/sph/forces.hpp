@@ -58,13 +58,13 @@ ComovingFactors comoving_factors(double a, double hubble, double gamma);
 
 /// Parameters of the force loop.
 struct ForceParams {
-  KernelType kernel = KernelType::CubicSpline;        ///< smoothing kernel (as for the densities)
-  double gamma = 5.0 / 3.0;                           ///< adiabatic index
-  double alpha = 1.0;                                 ///< viscosity alpha (paper: 1)
-  double beta = 2.0;                                  ///< viscosity beta (paper: 2)
-  bool balsara = false;                               ///< Balsara switch on the viscosity
-  EnergyEquation energy = EnergyEquation::Symmetric;  ///< form of du/dt
-  ComovingFactors comoving;                           ///< comoving runs (default: off)
+  KernelType kernel = KernelType::CubicSpline;         ///< smoothing kernel (as for the densities)
+  double gamma = 5.0 / 3.0;                            ///< adiabatic index
+  double alpha = 1.0;                                  ///< viscosity alpha (paper: 1)
+  double beta = 2.0;                                   ///< viscosity beta (paper: 2)
+  bool balsara = false;                                ///< Balsara switch on the viscosity
+  EnergyEquation energy = EnergyEquation::Asymmetric;  ///< form of du/dt (config default)
+  ComovingFactors comoving;                            ///< comoving runs (default: off)
 };
 
 /// What the force loop measured besides the forces.

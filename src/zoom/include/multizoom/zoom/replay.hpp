@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -36,6 +37,9 @@ class Replay {
   /// InputError naming the folder or file when there is no valid, consistent recording.
   Replay(const ReplayParams& prm, const gravity::Params& gp);
   ~Replay();
+  /// The drift factor between two times, for the near sources' positions between records: t1 - t0
+  /// (the default) or, in comoving runs where velocities are momenta a^2 dx/dt, int dt / a^2.
+  void set_drift(std::function<double(double t0, double t1)> drift) { drift_ = std::move(drift); }
   /// The recording's header (region, grid, parent box).
   const io::BoundaryHeader& header() const { return header_; }
   /// The region.
@@ -68,6 +72,7 @@ class Replay {
   const io::BoundaryStep& step(std::size_t k);
   const Particles& sources(std::size_t k);  // record k's near sources, split when asked
   ReplayParams prm_;
+  std::function<double(double, double)> drift_;  // empty: t1 - t0
   SplitParams split_;
   io::BoundaryHeader header_;
   Region region_;
