@@ -49,8 +49,10 @@ multizoom_integration_test(glass)
 # Issue 4's acceptance test (Sod tube, 18432 particles, ~42 s on two shared cores) and the same at
 # half the resolution (~13 s); test_sod.py's docstring gives the limits' reasons.
 multizoom_integration_test(sod ARGS 0.0078125 0.125 0.001 25 0.02 0.04 0.02 TIMEOUT 1500)
-multizoom_integration_test(sod_coarse SCRIPT sod ARGS 0.015625 0.25 0.002 12 0.026 0.052 0.028
-                           LABELS regression TIMEOUT 600)
+# Convergence instead of calibrated limits (issue 14): the L1 errors at 1/128 below those at 1/64.
+multizoom_integration_test(sod_convergence SCRIPT sod
+                           ARGS converge 0.015625 0.25 0.002 12 0.0078125 0.125 0.001 25
+                           TIMEOUT 1500)
 multizoom_integration_test(cosmo_ics)
 # Multi-level Zel'dovich ICs: three 32^3 levels, numpy checks (~20 s).
 multizoom_integration_test(cosmo_multilevel)
@@ -81,8 +83,9 @@ multizoom_integration_test(pancake_zoom_acceptance SCRIPT pancake_zoom ARGS pape
 # the default set.
 multizoom_integration_test(sedov ARGS quick LABELS regression TIMEOUT 900)
 multizoom_integration_test(sedov_acceptance SCRIPT sedov ARGS acceptance LABELS long TIMEOUT 3600)
-# Issue 14: the blast on a 40^3 glass with the paper's 25 neighbours and the default energy equation.
-multizoom_integration_test(sedov_glass SCRIPT sedov ARGS glass LABELS long TIMEOUT 3600)
+# Issue 14: the blast on a 40^3 glass with the paper's 25 neighbours and the default energy equation
+# (~30 s, glass included).
+multizoom_integration_test(sedov_glass SCRIPT sedov ARGS glass TIMEOUT 1800)
 multizoom_integration_test(evrard ARGS quick LABELS regression TIMEOUT 900)
 multizoom_integration_test(evrard_acceptance SCRIPT evrard ARGS acceptance LABELS long TIMEOUT 7200)
 # Issue 14: faults lose nothing (disk full), non-finite states stop the run, energy drift warns,

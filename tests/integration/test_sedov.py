@@ -25,11 +25,12 @@ Modes (the first ARG):
   acceptance figure itself), energy to 5e-3 (8 times the measured error, which comes from the
   KDK steps of the first hot phase): these catch a regression of the solver or the ICs at this
   resolution; they are not the acceptance.
-- `glass` (label long, ~2 min): issue 14's case, the same blast on a 40^3 glass (multizoom ic glass,
-  the 32 particles nearest the centre heated) with the paper's 25 neighbours and Courant 0.2, the
-  default energy equation. The symmetric form ended this run 3.8% above its initial energy; the
-  limit here is 2e-3 (the asymmetric form's KDK error, measured below). The shock position on a
-  glass with 25 neighbours lags as on the lattice: limit 15% of R, density jump above 2.
+- `glass` (default set, ~30 s): issue 14's case, the same blast on a 40^3 glass (multizoom ic
+  glass, the 32 particles nearest the centre heated) with the paper's 25 neighbours and Courant
+  0.2, the default energy equation. Energy limit 2e-3 (measured 5.5e-4, the KDK error of the
+  first hot steps); the symmetric form ends this run 3.8% above its initial energy, of which its
+  E_clamp column accounts 3.85%. The shock position on a glass with 25 neighbours lags as on the
+  lattice: limit 15% of R (measured 0.919 R), density jump above 2 (measured 2.63).
 Also checked in all: xi0 = 1.15167 to 1e-4 (the reference is right), the blast is spherical
 (the peak radius of each octant of the box agrees with the whole one to 2 bins) and the momentum
 stays zero (1e-10 of sum m|v|; measured 5e-16).

@@ -20,13 +20,14 @@ Checks:
   window, 2.1 left spacings in the rarefied left star region, so no bin is empty; narrower than
   the smoothing lengths, so binning does not hide the smearing), limits 0.02 (density), 0.04
   (velocity), 0.02 (pressure); measured 0.0107, 0.0147, 0.0150.
-  integration.sod_coarse is the same at half the resolution (a convergence check, ~13 s): spacing 1/64 with the same Courant number
-  (dt = 2e-3) and bins of the same width in spacings (12), in a box 1 x 1/4 x 1/4 (9216
-  particles; at 1/8 the right lattice has 4 points across, too few for 100 neighbours within
-  half the box). Its limits are the acceptance limits times the measured ratio of the errors at
-  1/64 and 1/128 (1.28, 1.30, 1.37: the errors fall only as spacing^0.4, because the largest part,
-  the offset of the star states, is a zeroth-order lattice error): 0.026, 0.052, 0.028, the same
-  relative margins as the acceptance test (measured 0.0137, 0.0191, 0.0205);
+  integration.sod_convergence (`converge` mode, ~20 s) runs the tube at spacings 1/64 and 1/128
+  with the same Courant number (dt = 2e-3 and 1e-3) and bins of the same width in spacings (12 and
+  25; at 1/64 a box 1 x 1/4 x 1/4, 9216 particles: at 1/8 the right lattice has 4 points across,
+  too few for 100 neighbours within half the box) and requires each L1 error (density, velocity,
+  pressure) to be smaller at 1/128 than at 1/64: convergence, with no limit calibrated on this
+  code (issue 14; it replaces sod_coarse's limits, which were). Measured ratios 1.28, 1.30, 1.37:
+  the errors fall only as spacing^0.4, because the largest part, the offset of the star states,
+  is a zeroth-order lattice error;
 - total energy E_total (timeline.csv) is conserved to 1e-4 relative: the pair terms conserve it
   exactly and the viscous heating returns the kinetic energy it removes; what remains is the KDK
   integration error, O(dt^2) (measured 1.5e-5 at 1/128); 1e-4 allows 7x that, while a missing or
@@ -58,13 +59,10 @@ def check_reference():
             "the window 0.25 < x < 0.75 sees the waves of the interface at x = 0")
 
 
-def body():
-    exe, data, scratch = c.args()
-    spacing, lyz, dt, bins = float(sys.argv[4]), float(sys.argv[5]), float(sys.argv[6]), \
-        int(sys.argv[7])
-    limits = dict(zip(("density", "velocity", "pressure"), map(float, sys.argv[8:11])))
-    check_reference()
+def run_case(exe, data, scratch, spacing, lyz, dt, bins):
+    """Runs the tube at one resolution; returns (L1 errors, energy drift, momentum drift)."""
     example = os.path.join(os.path.dirname(os.path.abspath(data)), "..", "examples", "sod")
+    os.makedirs(scratch, exist_ok=True)
     ics = os.path.join(scratch, "ics.hdf5")
     out = os.path.join(scratch, "out")
     c.run_ok([exe, "ic", "sod", os.path.join(example, "ic.yaml"), "--set", f"output.file={ics}",
@@ -78,15 +76,10 @@ def body():
     gas = read_gas(os.path.join(out, snaps[-1]))
     c.check(abs(gas["time"] - T_END) < 1e-12, f"last snapshot at t = {gas['time']}, not {T_END}")
     res = sod_errors(gas, bins=bins)
-    print(f"{len(gas['Density'])} particles, {bins} bins in 0.25..0.75, "
+    print(f"spacing {spacing}: {len(gas['Density'])} particles, {bins} bins in 0.25..0.75, "
           f"waves meet at t = {res['valid_until']:.4f}")
-    failed = []
-    for name, limit in limits.items():
-        err = res["l1"][name]
-        print(f"L1 {name:9s} {err:.5f} (limit {limit})")
-        if not err < limit:
-            failed.append(f"{name} {err:.5f} >= {limit}")
-    print(f"L1 internal energy {res['l1']['internal_energy']:.5f} (not checked)")
+    for name in ("density", "velocity", "pressure", "internal_energy"):
+        print(f"L1 {name:15s} {res['l1'][name]:.5f}")
 
     _, _, t = c.read_timeline(os.path.join(out, "timeline.csv"))
     E = t["E_total"]
@@ -95,9 +88,40 @@ def body():
     pm = np.stack([t["p_x"], t["p_y"], t["p_z"]], axis=1)
     dp = np.max(np.linalg.norm(pm, axis=1)) / np.max(t["sum_m_abs_v"])
     print(f"momentum: max |p| / sum m|v| = {dp:.3e}")
-    c.check(not failed, "L1 errors above the limits: " + "; ".join(failed))
     c.check(dE < 1e-4, f"total energy drifts by {dE:.3e} (limit 1e-4)")
     c.check(dp < 1e-12, f"momentum drifts by {dp:.3e} of sum m|v| (limit 1e-12)")
+    return res["l1"]
+
+
+def body():
+    exe, data, scratch = c.args()
+    check_reference()
+    if sys.argv[4] == "converge":
+        # converge SPACING LYZ DT BINS (coarse) SPACING LYZ DT BINS (fine): the L1 errors fall
+        # with the spacing (same Courant number, bins of the same width in spacings).
+        a = sys.argv[5:13]
+        coarse = run_case(exe, data, os.path.join(scratch, "coarse"), float(a[0]), float(a[1]),
+                          float(a[2]), int(a[3]))
+        fine = run_case(exe, data, os.path.join(scratch, "fine"), float(a[4]), float(a[5]),
+                        float(a[6]), int(a[7]))
+        failed = []
+        for name in ("density", "velocity", "pressure"):
+            ratio = coarse[name] / fine[name]
+            print(f"{name}: L1 {coarse[name]:.5f} at {a[0]} -> {fine[name]:.5f} at {a[4]}: "
+                  f"ratio {ratio:.3f} (must exceed 1)")
+            if not fine[name] < coarse[name]:
+                failed.append(f"{name} {fine[name]:.5f} >= {coarse[name]:.5f}")
+        c.check(not failed, "no convergence: " + "; ".join(failed))
+        return
+    spacing, lyz, dt, bins = float(sys.argv[4]), float(sys.argv[5]), float(sys.argv[6]), \
+        int(sys.argv[7])
+    limits = dict(zip(("density", "velocity", "pressure"), map(float, sys.argv[8:11])))
+    l1 = run_case(exe, data, scratch, spacing, lyz, dt, bins)
+    failed = [f"{name} {l1[name]:.5f} >= {limit}" for name, limit in limits.items()
+              if not l1[name] < limit]
+    for name, limit in limits.items():
+        print(f"L1 {name:9s} {l1[name]:.5f} (limit {limit})")
+    c.check(not failed, "L1 errors above the limits: " + "; ".join(failed))
 
 
 if __name__ == "__main__":
