@@ -614,75 +614,79 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
   Progress progress(grid.steps_left(state.time));
   long long steps = 0;
   double last_ckpt_wall = wall_seconds();
-  while (!grid.finished(state.time)) {
-    const double t_next = c.courant > 0 ? adaptive_stop(grid, state.time, ctx.step_limit, c)
-                                        : grid.next_stop(state.time);
-    const double h = t_next - state.time;
-    // Kick and drift factors: h / 2, h, h / 2, or in comoving runs GADGET's integrals of dt / a
-    // (gravity), dt / a^(3 (gamma - 1)) (SPH accelerations), dt / a^2 (drift, and du~/dt over
-    // the half steps) (the scale factors from a_begin each time).
-    double k0 = 0.5 * h, dr = h, k1 = 0.5 * h;
-    double hk0 = k0, hk1 = k1, e0 = k0, e1 = k1;
-    Prediction pred{0.5 * h, 0.5 * h, 0.5 * h, 1.0};
-    if (ctx.bg) {
-      const auto f =
-          cosmology::kdk_factors(*ctx.bg, ctx.a_of(state.time), ctx.a_of(state.time + 0.5 * h),
-                                 ctx.a_of(t_next), c.hydro.forces.gamma);
-      k0 = f.kick0;
-      dr = f.drift;
-      k1 = f.kick1;
-      hk0 = f.hydro_kick0;
-      hk1 = f.hydro_kick1;
-      e0 = f.energy0;
-      e1 = f.energy1;
-      pred = {k1, hk1, e1, f.a1};
-    }
-    {
-      ScopedPhase t(ctx.timers, "kick/drift");
-      e_clamp += kick(p, k0, hk0, e0, ctx.hydro);
-      drift(p, dr, ctx.box, c.periodic);
-      // Ghosts carry velocities in the particles' convention (momenta in comoving runs): the
-      // same drift factor.
-      drift(ctx.ghosts, dr, ctx.box, c.periodic);
-    }
-    if (ctx.zoom) {
-      ScopedPhase t(ctx.timers, "zoom replay");
-      ctx.zoom->after_drift(p);
-    }
-    ctx.force_time = t_next;
-    try {
+  // A failure inside a step (a force solver's error, a lost write of the recorder) names the
+  // step and the last good checkpoint, as the output writes do.
+  try {
+    while (!grid.finished(state.time)) {
+      const double t_next = c.courant > 0 ? adaptive_stop(grid, state.time, ctx.step_limit, c)
+                                          : grid.next_stop(state.time);
+      const double h = t_next - state.time;
+      // Kick and drift factors: h / 2, h, h / 2, or in comoving runs GADGET's integrals of dt / a
+      // (gravity), dt / a^(3 (gamma - 1)) (SPH accelerations), dt / a^2 (drift, and du~/dt over
+      // the half steps) (the scale factors from a_begin each time).
+      double k0 = 0.5 * h, dr = h, k1 = 0.5 * h;
+      double hk0 = k0, hk1 = k1, e0 = k0, e1 = k1;
+      Prediction pred{0.5 * h, 0.5 * h, 0.5 * h, 1.0};
+      if (ctx.bg) {
+        const auto f =
+            cosmology::kdk_factors(*ctx.bg, ctx.a_of(state.time), ctx.a_of(state.time + 0.5 * h),
+                                   ctx.a_of(t_next), c.hydro.forces.gamma);
+        k0 = f.kick0;
+        dr = f.drift;
+        k1 = f.kick1;
+        hk0 = f.hydro_kick0;
+        hk1 = f.hydro_kick1;
+        e0 = f.energy0;
+        e1 = f.energy1;
+        pred = {k1, hk1, e1, f.a1};
+      }
+      {
+        ScopedPhase t(ctx.timers, "kick/drift");
+        e_clamp += kick(p, k0, hk0, e0, ctx.hydro);
+        drift(p, dr, ctx.box, c.periodic);
+        // Ghosts carry velocities in the particles' convention (momenta in comoving runs): the
+        // same drift factor.
+        drift(ctx.ghosts, dr, ctx.box, c.periodic);
+      }
+      if (ctx.zoom) {
+        ScopedPhase t(ctx.timers, "zoom replay");
+        ctx.zoom->after_drift(p);
+      }
+      ctx.force_time = t_next;
       compute_forces(ctx, p, pred);
-    } catch (const RunError& e) {
-      throw RunError(fmt::format(
-          "{}\n  (step {}, time {}); the last good checkpoint is {}", e.what(), state.step + 1,
-          t_next, last_ckpt.empty() ? std::string("none (none written yet)") : last_ckpt.string()));
+      {
+        ScopedPhase t(ctx.timers, "kick/drift");
+        e_clamp += kick(p, k1, hk1, e1, ctx.hydro);
+      }
+      state.time = t_next;
+      ++state.step;
+      ++steps;
+      check_finite(p, ctx.hydro, state.step, state.time, last_ckpt);
+      if (ctx.zoom) {
+        ScopedPhase t(ctx.timers, "zoom record");
+        ctx.zoom->after_step(state.step, state.time, p, ctx.ghosts);
+      }
+      const bool due = grid.output_due(state.next_output, state.time);
+      if (due || state.step % static_cast<std::uint64_t>(c.timeline_every) == 0 ||
+          grid.finished(state.time))
+        record(h);
+      write_due_snapshots();
+      const bool step_ckpt = c.checkpoint_every > 0 &&
+                             state.step % static_cast<std::uint64_t>(c.checkpoint_every) == 0;
+      const bool wall_ckpt =
+          c.checkpoint_seconds > 0 && wall_seconds() - last_ckpt_wall >= c.checkpoint_seconds;
+      if ((step_ckpt || wall_ckpt) && !grid.finished(state.time)) {
+        checkpoint();
+        last_ckpt_wall = wall_seconds();
+      }
+      progress.update(state.step, state.time);
     }
-    {
-      ScopedPhase t(ctx.timers, "kick/drift");
-      e_clamp += kick(p, k1, hk1, e1, ctx.hydro);
-    }
-    state.time = t_next;
-    ++state.step;
-    ++steps;
-    check_finite(p, ctx.hydro, state.step, state.time, last_ckpt);
-    if (ctx.zoom) {
-      ScopedPhase t(ctx.timers, "zoom record");
-      ctx.zoom->after_step(state.step, state.time, p, ctx.ghosts);
-    }
-    const bool due = grid.output_due(state.next_output, state.time);
-    if (due || state.step % static_cast<std::uint64_t>(c.timeline_every) == 0 ||
-        grid.finished(state.time))
-      record(h);
-    write_due_snapshots();
-    const bool step_ckpt =
-        c.checkpoint_every > 0 && state.step % static_cast<std::uint64_t>(c.checkpoint_every) == 0;
-    const bool wall_ckpt =
-        c.checkpoint_seconds > 0 && wall_seconds() - last_ckpt_wall >= c.checkpoint_seconds;
-    if ((step_ckpt || wall_ckpt) && !grid.finished(state.time)) {
-      checkpoint();
-      last_ckpt_wall = wall_seconds();
-    }
-    progress.update(state.step, state.time);
+  } catch (const RunError& e) {
+    if (std::string(e.what()).find("last good checkpoint") != std::string::npos) throw;
+    throw RunError(fmt::format(
+        "{}\n  (in step {} from time {}); the last good checkpoint is {}", e.what(), state.step + 1,
+        state.time,
+        last_ckpt.empty() ? std::string("none (none written yet)") : last_ckpt.string()));
   }
   checkpoint();
   timeline.flush();

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -230,10 +232,16 @@ void ZoomDriver::record_initial(double t, const Particles& p) {
   recorder_->record(0, t, p, ext);
 }
 
+void ZoomDriver::flush_log() {
+  if (log_ && (std::fflush(log_) != 0 || std::ferror(log_)))
+    throw RunError(fmt::format("{}: write failed: {}", (c_.out_dir / "zoom.csv").string(),
+                               std::strerror(errno)));
+}
+
 void ZoomDriver::before_checkpoint(io::RunState& s) {
   if (!active()) return;
   if (recorder_) recorder_->flush();
-  if (log_) std::fflush(log_);
+  flush_log();
   s.counters = {{"zoom_next_id", static_cast<double>(next_id_)},
                 {"zoom_in_n", totals_.in_n},
                 {"zoom_in_mass", totals_.in_mass},
@@ -244,7 +252,7 @@ void ZoomDriver::before_checkpoint(io::RunState& s) {
 void ZoomDriver::finish(const Particles& p) {
   if (!active()) return;
   if (recorder_) recorder_->flush();
-  if (log_) std::fflush(log_);
+  flush_log();
   if (replay_)
     std::fprintf(stderr,
                  "zoom: %zu particles inside at the end; inflow %.0f particles (mass %.6g), "

@@ -44,6 +44,7 @@ class ZoomDriver {
 
  private:
   void log_row(std::uint64_t step, double t, std::size_t n, std::size_t ghosts);
+  void flush_log();  // zoom.csv to disk; RunError with the system's error text on failure
   const RunConfig& c_;
   std::unique_ptr<zoom::Recorder> recorder_;
   std::unique_ptr<zoom::Replay> replay_;

@@ -581,6 +581,15 @@ def body():
 
     LEVEL2 = "  - {config: run.yaml, region: {center: [0.5, 0.5, 0.5], size: 0.5}"
 
+    @case("pipeline level ics as a mapping", ["pipe.yaml", "levels[1].ics", "mapping"])
+    def _(d):
+        return pipeline(d, "levels:\n  - {config: run.yaml}\n" + LEVEL2 + ", ics: {file: x}}\n")
+
+    @case("pipeline level whose output.dir is a list", ["run.yaml", "output.dir", "list"])
+    def _(d):
+        return pipeline(d, "levels:\n  - {config: run.yaml}\n" + LEVEL2 +
+                        ", set: [\"output.dir=[a, b]\"]}\n")
+
     @case("pipeline without levels", ["pipe.yaml", "levels"])
     def _(d):
         return pipeline(d, "stages: []\n")
@@ -774,6 +783,74 @@ def body():
         c.write_config(f"{d}/ic.yaml", {"output": {"file": "out/ics.hdf5"},
                                         "plummer": {"n": 2000000000000}})
         return ["ic", "plummer", f"{d}/ic.yaml"]
+
+    # --- issue 14: replay input of one parent run only; resume of a recording ---
+    def record_parent(name, **over):
+        """A recording parent run (4 steps, a boundary file every 2 steps); its boundary folder."""
+        pd = f"{scratch}/{name}"
+        os.makedirs(pd)
+        shutil.copy(good_ics, f"{pd}/ics.hdf5")
+        cfg = run_config(time={"begin": 0.0, "end": 0.02, "dt": 0.005},
+                         box={"size": 1.0, "periodic": True},
+                         record={"center": [0.5, 0.5, 0.5], "size": 0.5},
+                         checkpoint={"every_steps": 2}, **over)
+        c.write_config(f"{pd}/run.yaml", cfg)
+        c.run_ok([exe, "run", f"{pd}/run.yaml"], cwd=pd, quiet=True)
+        files = sorted(glob.glob(f"{pd}/out/boundary/boundary_*.hdf5"))
+        c.check(len(files) >= 2, f"{name}: {len(files)} boundary files, expected 2 or more")
+        return files
+
+    parent_a = record_parent("parent_a")
+    parent_g = record_parent("parent_g", units={"G": 2.0})
+    parent_s = record_parent("parent_s", gravity={"softening": 0.04})
+
+    def mixed_replay(d, first, second):
+        os.makedirs(f"{d}/b")
+        shutil.copy(first[0], f"{d}/b/")
+        for f in second[1:]:
+            shutil.copy(f, f"{d}/b/")
+        return ["run", std_dir(d, run_config(box={"size": 1.0, "periodic": True},
+                                             replay={"dir": "b"}))]
+
+    @case("boundary files of parents with different G", ["boundary_", "unit system or G",
+                                                         "two parent runs"])
+    def _(d):
+        return mixed_replay(d, parent_a, parent_g)
+
+    @case("boundary files of parents with different softening", ["boundary_", "softening",
+                                                                  "two parent runs"])
+    def _(d):
+        return mixed_replay(d, parent_a, parent_s)
+
+    @case("boundary file with a NaN parent time step", ["boundary_", "ParentTimeStep"])
+    def _(d):
+        os.makedirs(f"{d}/b")
+        for f in parent_a:
+            shutil.copy(f, f"{d}/b/")
+        with h5py.File(sorted(glob.glob(f"{d}/b/*.hdf5"))[0], "r+") as f:
+            f["Header"].attrs["ParentTimeStep"] = np.nan
+        return ["run", std_dir(d, run_config(box={"size": 1.0, "periodic": True},
+                                             replay={"dir": "b"}))]
+
+    @case("resume with an unreadable boundary file written before the checkpoint",
+          ["boundary_0000000000.hdf5", "before the checkpoint"])
+    def _(d):
+        src = os.path.dirname(os.path.dirname(os.path.dirname(parent_a[0])))
+        shutil.copytree(src, f"{d}/p")
+        with open(f"{d}/p/out/boundary/boundary_0000000000.hdf5", "wb") as f:
+            f.write(b"\x89HDF\r\n\x1a\n" + b"\0" * 100)
+        ckpt = sorted(glob.glob(f"{d}/p/out/checkpoints/checkpoint_*.hdf5"))[-1]
+        return ["run", f"{d}/p/run.yaml", "--restart", ckpt, "--set", "time.end=0.03"]
+
+    @case("record region outside an isolated box", ["record.center", "inside the box"])
+    def _(d):
+        return ["run", std_dir(d, run_config(box={"size": 1.0, "periodic": False},
+                                             record={"center": [0.95, 0.5, 0.5], "size": 0.5}))]
+
+    @case("record region larger than an isolated box", ["record.center", "inside the box"])
+    def _(d):
+        return ["run", std_dir(d, run_config(box={"size": 1.0, "periodic": False},
+                                             record={"center": [0.5, 0.5, 0.5], "size": 2.0}))]
 
     # --- issue 14: restart checkpoints validated like ICs ---
     ckpt_src = f"{scratch}/ckpt_src"
