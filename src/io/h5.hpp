@@ -57,10 +57,11 @@ void silence_errors();
 // the failure was a system call ("No space left on device"), else HDF5's innermost message.
 std::string error_cause();
 
-// Name of the checksum attribute every dataset written here carries (FNV-1a over its bytes).
-inline constexpr const char* kChecksumAttribute = "Checksum_FNV1a64";
+// Name of the checksum attribute every dataset written here carries (checksum() of its bytes).
+inline constexpr const char* kChecksumAttribute = "Checksum_FNV1a64x4";
 
-// 64-bit FNV-1a checksum of n bytes.
+// 64-bit checksum of n bytes: four FNV-1a streams over the little-endian 64-bit words (word i into
+// stream i mod 4), the remaining bytes into stream 0, the four results combined by FNV-1a.
 std::uint64_t checksum(const void* data, std::size_t n);
 
 // Re-opens a closed file and checks that every dataset reads back whole and matches its checksum

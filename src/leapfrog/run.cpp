@@ -496,7 +496,10 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
     Prediction start;
     if (ctx.bg) start.a = c.cosmology.a_begin();
     compute_forces(ctx, p, start);
-    check_finite(p, ctx.hydro, state.step, state.time, last_ckpt);
+    {
+      ScopedPhase t(ctx.timers, "checks");
+      check_finite(p, ctx.hydro, state.step, state.time, last_ckpt);
+    }
     if (ctx.zoom) {
       ScopedPhase t(ctx.timers, "zoom record");
       ctx.zoom->record_initial(state.time, p);
@@ -661,7 +664,10 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
       state.time = t_next;
       ++state.step;
       ++steps;
-      check_finite(p, ctx.hydro, state.step, state.time, last_ckpt);
+      {
+        ScopedPhase t(ctx.timers, "checks");
+        check_finite(p, ctx.hydro, state.step, state.time, last_ckpt);
+      }
       if (ctx.zoom) {
         ScopedPhase t(ctx.timers, "zoom record");
         ctx.zoom->after_step(state.step, state.time, p, ctx.ghosts);
