@@ -424,7 +424,6 @@ std::vector<float> read_floats(hid_t loc, const std::string& name, const std::st
 namespace {
 
 struct VerifyState {
-  std::string path;
   std::string failure;  // empty while every dataset checks out
 };
 
@@ -473,7 +472,7 @@ void verify(const std::string& path) {
   if (f < 0)
     throw RunError(fmt::format("{}: written file does not open again: {}", path, error_cause()));
   Handle file(f, H5Fclose);
-  VerifyState st{path, {}};
+  VerifyState st;
   const herr_t r = H5Lvisit(file.get(), H5_INDEX_NAME, H5_ITER_NATIVE, verify_link, &st);
   if (!st.failure.empty())
     throw RunError(fmt::format("{}: verification failed: {}", path, st.failure));

@@ -249,6 +249,11 @@ std::optional<std::pair<std::size_t, const char*>> first_non_finite(const Partic
   return std::make_pair(i, "a field");
 }
 
+// The last good checkpoint as the error messages name it.
+std::string describe_checkpoint(const std::filesystem::path& last_ckpt) {
+  return last_ckpt.empty() ? std::string("none (none written yet)") : last_ckpt.string();
+}
+
 // Stops the run (RunError) when a particle's state is not finite, naming the step, the particle
 // and the field; nothing non-finite is then ever written.
 void check_finite(const Particles& p, bool hydro, std::uint64_t step, double time,
@@ -261,7 +266,7 @@ void check_finite(const Particles& p, bool hydro, std::uint64_t step, double tim
       "the run is unstable (time step too long, zero softening of coincident particles, or "
       "overflowing values). Nothing non-finite was written; the last good checkpoint is {}",
       step, time, p.id[i], p.type[i], bad->second, p.x[i], p.y[i], p.z[i], p.vx[i], p.vy[i],
-      p.vz[i], last_ckpt.empty() ? std::string("none (none written yet)") : last_ckpt.string()));
+      p.vz[i], describe_checkpoint(last_ckpt)));
 }
 
 void drift(Particles& p, double h, const std::array<double, 3>& box, bool periodic) {
@@ -520,8 +525,7 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
       throw RunError(fmt::format(
           "step {} (time {}): the total energy is not finite (E_kin {}, E_pot {}, E_therm {}): "
           "overflowing values; nothing non-finite was written; the last good checkpoint is {}",
-          state.step, state.time, d.e_kin, d.e_pot, d.e_therm,
-          last_ckpt.empty() ? std::string("none (none written yet)") : last_ckpt.string()));
+          state.step, state.time, d.e_kin, d.e_pot, d.e_therm, describe_checkpoint(last_ckpt)));
     if (conservative) {
       if (std::isnan(e_ref)) {
         e_ref = e;
@@ -546,7 +550,7 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
   auto named_failure = [&](const RunError& e) {
     return RunError(fmt::format(
         "{}\n  nothing was committed under the final name; the last good checkpoint is {}",
-        e.what(), last_ckpt.empty() ? std::string("none (none written yet)") : last_ckpt.string()));
+        e.what(), describe_checkpoint(last_ckpt)));
   };
   auto write_due_snapshots_unchecked = [&]() {
     // Outputs due now that have not been written yet (state.next_output tracks them).
@@ -689,10 +693,9 @@ long long run(const RunConfig& c, const std::optional<std::filesystem::path>& re
     }
   } catch (const RunError& e) {
     if (std::string(e.what()).find("last good checkpoint") != std::string::npos) throw;
-    throw RunError(fmt::format(
-        "{}\n  (in step {} from time {}); the last good checkpoint is {}", e.what(), state.step + 1,
-        state.time,
-        last_ckpt.empty() ? std::string("none (none written yet)") : last_ckpt.string()));
+    throw RunError(fmt::format("{}\n  (in step {} from time {}); the last good checkpoint is {}",
+                               e.what(), state.step + 1, state.time,
+                               describe_checkpoint(last_ckpt)));
   }
   checkpoint();
   timeline.flush();

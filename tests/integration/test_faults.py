@@ -146,11 +146,10 @@ def disk_full(exe, scratch):
                 # Restart on a disk with room from the last good checkpoint.
                 moved = f"{d}/moved"
                 shutil.copytree(out, moved)
-                r2 = c.run_ok([exe, "run", f"{d}/run.yaml", "--set", f"output.dir={moved}",
+                c.run_ok([exe, "run", f"{d}/run.yaml", "--set", f"output.dir={moved}",
                                "--restart", moved], cwd=d, quiet=True)
                 diff = same_file(f"{moved}/snapshot_0004.hdf5", f"{ref}/out/snapshot_0004.hdf5")
                 c.check(diff is None, f"{kib} KiB: the restarted run's last snapshot: {diff}")
-                del r2
         finally:
             if use_tmpfs:
                 subprocess.run(["umount", mnt], capture_output=True)
