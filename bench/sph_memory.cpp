@@ -18,6 +18,7 @@
 #include <cstdlib>
 
 #include "memory_probe.hpp"
+#include "multizoom/core/fields.hpp"
 #include "sph_common.hpp"
 
 int main(int argc, char** argv) {
@@ -41,8 +42,7 @@ int main(int argc, char** argv) {
   const long peak = bench::status_kib("VmHWM");
   const double nd = static_cast<double>(p.size());
   const double set_bytes =
-      static_cast<double>(p.size()) * (sizeof(double) * std::size(multizoom::kDoubleFields) +
-                                       sizeof(std::uint64_t) + 2 * sizeof(std::uint8_t));
+      static_cast<double>(p.size()) * static_cast<double>(multizoom::particle_bytes());
   std::printf(
       "N = %zu, %g neighbours (%.1f inside H), %d thread(s): RSS before %.1f MiB, peak %.1f "
       "MiB%s\n",

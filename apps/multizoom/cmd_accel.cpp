@@ -6,7 +6,7 @@
 #include "multizoom/gravity/direct.hpp"
 #include "multizoom/gravity/tree.hpp"
 #include "multizoom/io/snapshot.hpp"
-#include "multizoom/leapfrog/run_config.hpp"
+#include "multizoom/run/run_config.hpp"
 
 namespace multizoom::app {
 
@@ -35,8 +35,8 @@ Action add_accel(CLI::App& app) {
   c->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::Range(1, 4096));
   return [o]() {
     const YAML::Node root = config::load_file(o->config);
-    const YAML::Node used = config::validate(leapfrog::accel_schema(), root, o->config, o->sets);
-    const Units units = leapfrog::parse_units(used["units"], o->config);
+    const YAML::Node used = config::validate(run::accel_schema(), root, o->config, o->sets);
+    const Units units = run::parse_units(used["units"], o->config);
     gravity::Params gp = gravity::parse(used["gravity"], units.G, o->config);
     if (!gp.enabled)
       throw InputError(fmt::format("{}: gravity.enabled is false: nothing to compute", o->config));

@@ -5,7 +5,7 @@
 #include "commands.hpp"
 #include "multizoom/core/error.hpp"
 #include "multizoom/io/checkpoint.hpp"
-#include "multizoom/leapfrog/run.hpp"
+#include "multizoom/run/run.hpp"
 
 namespace multizoom::app {
 
@@ -30,18 +30,18 @@ Action add_run(CLI::App& app) {
       throw InputError("run: give a configuration file, or --restart CHECKPOINT");
     std::optional<std::filesystem::path> ckpt;
     if (!o->restart.empty()) ckpt = io::resolve_checkpoint(o->restart);
-    leapfrog::RunConfig cfg;
+    run::RunConfig cfg;
     if (!o->config.empty()) {
-      cfg = leapfrog::load_run_config(o->config, o->sets);
+      cfg = run::load_run_config(o->config, o->sets);
     } else {
       io::RunState st;
       (void)io::read_checkpoint(*ckpt, st);
       const YAML::Node stored = YAML::Load(st.config_yaml);
-      cfg = leapfrog::parse_run_config(stored, ckpt->string() + " (stored configuration)",
-                                       std::filesystem::current_path(), o->sets);
+      cfg = run::parse_run_config(stored, ckpt->string() + " (stored configuration)",
+                                  std::filesystem::current_path(), o->sets);
     }
     set_threads(o->threads > 0 ? o->threads : cfg.threads);
-    leapfrog::run(cfg, ckpt);
+    run::run(cfg, ckpt);
     return 0;
   };
 }

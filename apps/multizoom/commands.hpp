@@ -13,6 +13,8 @@ Action add_accel(CLI::App& app);
 Action add_ic(CLI::App& app);
 Action add_info(CLI::App& app);
 Action add_zoom(CLI::App& app);
+/// `multizoom docs configuration`: prints the generated block of docs/configuration.md.
+Action add_docs(CLI::App& app);
 
 // Sets the OpenMP thread count (0: leave OpenMP's default).
 void set_threads(long long n);

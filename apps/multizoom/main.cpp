@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
   reg(app::add_ic);
   reg(app::add_zoom);
   reg(app::add_info);
+  reg(app::add_docs);
   // CLI11 reports an unknown subcommand only as "A subcommand is required": name it instead.
   if (argc > 1 && argv[1][0] != '-') {
     std::vector<std::string> names;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -401,17 +402,121 @@ void write_yaml(const YAML::Node& node, const std::filesystem::path& file) {
     throw RunError(fmt::format("{}: cannot rename to {}: {}", tmp, file.string(), ec.message()));
 }
 
-std::string document(const Schema& schema) {
-  std::string out = "| key | type | default | range | meaning |\n|---|---|---|---|---|\n";
-  for (const auto& sec : schema.sections) {
-    for (const auto& k : sec.keys) {
-      std::string range;
-      if (std::isfinite(k.min)) range += fmt::format("{} {}", k.min_exclusive ? ">" : ">=", k.min);
-      if (std::isfinite(k.max)) range += fmt::format("{}<= {}", range.empty() ? "" : ", ", k.max);
-      out += fmt::format("| `{}` | {} | {} | {} | {} |\n", key_path(sec, k), kind_name(k.kind),
-                         k.dflt ? "`" + *k.dflt + "`" : (k.optional ? "(optional)" : "required"),
-                         range, k.help);
+namespace {
+
+// The type column of the reference tables (shorter than the words of the error messages).
+std::string doc_kind_name(Kind k) {
+  switch (k) {
+    case Kind::Double:
+      return "number";
+    case Kind::Int:
+      return "integer";
+    case Kind::Bool:
+      return "bool";
+    case Kind::String:
+      return "string";
+    case Kind::DoubleList:
+      return "list of numbers";
+    case Kind::Triple:
+      return "number or list of 3";
+  }
+  return "?";
+}
+
+// A range bound as a reader writes it: 0, 0.5, 4096, 1e6, 9e18 (shortest exact form).
+std::string doc_number(double v) {
+  if (v == std::floor(v) && std::abs(v) < 1e6) return fmt::format("{:.0f}", v);
+  if (v == std::floor(v)) {
+    const int e = static_cast<int>(std::floor(std::log10(std::abs(v))));
+    const double m = v / std::pow(10.0, e);
+    if (m * std::pow(10.0, e) == v) return fmt::format("{}e{}", m, e);
+  }
+  return fmt::format("{}", v);
+}
+
+// The range column: "> 0", ">= 1", "<= 2", "0 to 1", "> 0, <= 2", or "" without bounds.
+std::string doc_range(const Key& k) {
+  const bool lo = std::isfinite(k.min), hi = std::isfinite(k.max);
+  const std::string op = k.min_exclusive ? ">" : ">=";
+  if (lo && hi)
+    return k.min_exclusive ? fmt::format("> {}, <= {}", doc_number(k.min), doc_number(k.max))
+                           : fmt::format("{} to {}", doc_number(k.min), doc_number(k.max));
+  if (lo) return fmt::format("{} {}", op, doc_number(k.min));
+  if (hi) return fmt::format("<= {}", doc_number(k.max));
+  return "";
+}
+
+// Text made safe inside a Markdown table cell: '|' would end the cell.
+std::string doc_cell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+// The default column: the YAML scalar as written in a file (`out`, not `"out"`), a list as
+// given; "required" or "(none)" without a default.
+std::string doc_default(const Key& k) {
+  if (!k.dflt) return k.optional ? "(none)" : "required";
+  std::string text = *k.dflt;
+  try {
+    const YAML::Node n = YAML::Load(*k.dflt);
+    if (n.IsScalar()) text = n.Scalar();
+  } catch (const YAML::Exception&) {
+  }
+  return "`" + doc_cell(text) + "`";
+}
+
+bool is_page_char(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+}
+
+// The length of a page mention "docs/PAGE.md" or "docs/PAGE.md#anchor" at `at` of `text`, 0 if
+// there is none there (the mention must start a word).
+std::size_t page_mention(const std::string& text, std::size_t at) {
+  if (text.compare(at, 5, "docs/") != 0 || (at > 0 && is_page_char(text[at - 1]))) return 0;
+  std::size_t end = at + 5;
+  while (end < text.size() && is_page_char(text[end])) ++end;
+  if (end == at + 5 || text.compare(end, 3, ".md") != 0) return 0;
+  end += 3;
+  if (end < text.size() && text[end] == '#') {
+    std::size_t a = end + 1;
+    while (a < text.size() && is_page_char(text[a])) ++a;
+    if (a > end + 1) end = a;
+  }
+  return end - at;
+}
+
+// The meaning column: the help text with every mention of a documentation page, docs/PAGE.md or
+// docs/PAGE.md#anchor, made a link relative to the docs folder (where the page lives).
+std::string doc_help(const std::string& help) {
+  const std::string text = doc_cell(help);
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    if (const std::size_t n = page_mention(text, i); n > 0) {
+      const std::string target = text.substr(i + 5, n - 5);
+      out += fmt::format("[{}]({})", target.substr(0, target.find('#')), target);
+      i += n;
+    } else {
+      out += text[i++];
     }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string document(const Schema& schema) {
+  std::string out;
+  for (const auto& sec : schema.sections) {
+    out += sec.name.empty() ? "### top-level keys\n\n" : fmt::format("### `{}`\n\n", sec.name);
+    out += "| key | type | default | range | meaning |\n|---|---|---|---|---|\n";
+    for (const auto& k : sec.keys)
+      out += fmt::format("| `{}` | {} | {} | {} | {} |\n", key_path(sec, k), doc_kind_name(k.kind),
+                         doc_default(k), doc_range(k), doc_help(k.help));
+    out += "\n";
   }
   return out;
 }

@@ -3,38 +3,34 @@
 #include <algorithm>
 #include <cmath>
 
+#include "multizoom/core/fields.hpp"
 #include "multizoom/core/parallel.hpp"
 
 namespace multizoom {
 
 void Particles::resize(std::size_t n) {
-  for (const auto& f : kDoubleFields) (this->*f.member).resize(n, 0.0);
-  id.resize(n, 0);
-  parent_id.resize(n, 0);
-  type.resize(n, 0);
-  phase.resize(n, 0);
+  for_each_field(*this, [n](auto& v, const Field&) { v.resize(n, 0); });
 }
 
 void Particles::push_back(std::uint8_t t, std::uint64_t ident, double m, std::array<double, 3> pos,
                           std::array<double, 3> vel) {
-  x.push_back(pos[0]);
-  y.push_back(pos[1]);
-  z.push_back(pos[2]);
-  vx.push_back(vel[0]);
-  vy.push_back(vel[1]);
-  vz.push_back(vel[2]);
-  for (auto* v : {&ax, &ay, &az, &pot, &u, &rho, &hsml, &hax, &hay, &haz, &dudt}) v->push_back(0.0);
-  mass.push_back(m);
-  id.push_back(ident);
-  parent_id.push_back(0);
-  type.push_back(t);
-  phase.push_back(0);
+  const std::size_t i = size();
+  resize(i + 1);
+  x[i] = pos[0];
+  y[i] = pos[1];
+  z[i] = pos[2];
+  vx[i] = vel[0];
+  vy[i] = vel[1];
+  vz[i] = vel[2];
+  mass[i] = m;
+  id[i] = ident;
+  type[i] = t;
 }
 
 namespace {
 template <class T>
-void apply(std::vector<T>& v, std::span<const std::size_t> perm, std::vector<T>& scratch) {
-  scratch.resize(v.size());
+void apply(std::vector<T>& v, std::span<const std::size_t> perm) {
+  std::vector<T> scratch(v.size());
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(v.size());
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::ptrdiff_t i = 0; i < n; ++i) scratch[i] = v[perm[i]];
@@ -43,14 +39,7 @@ void apply(std::vector<T>& v, std::span<const std::size_t> perm, std::vector<T>&
 }  // namespace
 
 void Particles::permute(std::span<const std::size_t> perm) {
-  std::vector<double> sd;
-  for (const auto& f : kDoubleFields) apply(this->*f.member, perm, sd);
-  std::vector<std::uint64_t> si;
-  apply(id, perm, si);
-  apply(parent_id, perm, si);
-  std::vector<std::uint8_t> st;
-  apply(type, perm, st);
-  apply(phase, perm, st);
+  for_each_field(*this, [perm](auto& v, const Field&) { apply(v, perm); });
 }
 
 std::array<std::uint64_t, kNumTypes> Particles::count_by_type() const {
@@ -59,6 +48,29 @@ std::array<std::uint64_t, kNumTypes> Particles::count_by_type() const {
   return c;
 }
 
+std::size_t particle_bytes() {
+  std::size_t b = 0;
+  Particles none;
+  for_each_field(none, [&b](auto& v, const Field&) { b += sizeof(v[0]); });
+  return b;
+}
+
+void copy_row(Particles& dst, std::size_t o, const Particles& src, std::size_t i) {
+  for_each_field_pair(dst, src, [o, i](auto& d, const auto& s, const Field&) { d[o] = s[i]; });
+}
+
+Particles select(const Particles& src, std::span<const std::size_t> idx) {
+  Particles out;
+  out.resize(idx.size());
+  for (std::size_t k = 0; k < idx.size(); ++k) copy_row(out, k, src, idx[k]);
+  return out;
+}
+
+void append(Particles& dst, const Particles& src) {
+  for_each_field_pair(dst, src, [](auto& d, const auto& s, const Field&) {
+    d.insert(d.end(), s.begin(), s.end());
+  });
+}
 Diagnostics diagnostics(const Particles& p) {
   // Fixed blocks summed serially, then the block sums in order: the result does not depend on the
   // thread count or scheduling (an OpenMP reduction combines in arrival order).

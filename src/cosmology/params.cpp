@@ -20,14 +20,19 @@ config::Section schema() {
   return {
       "cosmology",
       {key("enabled", Kind::Bool, "false",
-           "comoving integration (time.begin/end then come from z_begin/z_end)"),
+           "comoving integration (time.begin/end then come from z_begin/z_end; gravity, and SPH "
+           "for gas with hydro.enabled; docs/cosmology.md#the-cosmology-section)"),
        key("omega_m", Kind::Double, "0.3", "matter density parameter today", 0.0, INFINITY, true),
        key("omega_lambda", Kind::Double, "0.7",
            "cosmological constant today (omega_k = 1 - omega_m - omega_lambda - omega_r)"),
        key("omega_r", Kind::Double, "0.0", "radiation density parameter today", 0.0),
-       key("omega_b", Kind::Double, "0.05", "baryon density parameter today (<= omega_m)", 0.0),
+       key("omega_b", Kind::Double, "0.05",
+           "baryon density parameter today (<= omega_m; the IC maker's gas/dark-matter mass "
+           "split)",
+           0.0),
        key("h", Kind::Double, "0.7", "H0 / (100 km/s/Mpc)", 0.0, INFINITY, true),
-       key("z_begin", Kind::Double, "45", "start redshift", -1.0, INFINITY, true),
+       key("z_begin", Kind::Double, "45", "start redshift (the paper's z = 45)", -1.0, INFINITY,
+           true),
        key("z_end", Kind::Double, "0", "end redshift (< z_begin)", -1.0, INFINITY, true),
        key("hubble0", Kind::Double, std::nullopt,
            "H0 in internal units; idealised units only, required there (with a unit system "

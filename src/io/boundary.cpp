@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
+#include <variant>
 
 #include "h5.hpp"
 #include "multizoom/core/error.hpp"
+#include "multizoom/core/fields.hpp"
 #include "multizoom/core/version.hpp"
 
 namespace multizoom::io {
@@ -16,22 +19,43 @@ namespace {
 constexpr int kLevel = 4;             // deflate level: fast, most of the gain
 constexpr hsize_t kChunkRows = 4096;  // particle rows per chunk
 
-void write_vec3(hid_t g, const char* name, const Particles& p, std::vector<double> Particles::*a,
-                std::vector<double> Particles::*b, std::vector<double> Particles::*c,
-                const std::vector<std::size_t>& idx) {
-  std::vector<double> buf(3 * idx.size());
-  for (std::size_t k = 0; k < idx.size(); ++k) {
-    buf[3 * k] = (p.*a)[idx[k]];
-    buf[3 * k + 1] = (p.*b)[idx[k]];
-    buf[3 * k + 2] = (p.*c)[idx[k]];
-  }
-  h5::write_chunked(g, name, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, buf.data(), {idx.size(), 3},
-                    {kChunkRows, 3}, kLevel);
-}
-
 template <class T>
 void write_vec1(hid_t g, const char* name, const std::vector<T>& v, hid_t mem, hid_t ft) {
   h5::write_chunked(g, name, mem, ft, v.data(), {v.size()}, {kChunkRows}, kLevel);
+}
+
+// The table's record datasets of a concatenated set (fields of one dataset are its columns);
+// `lean`: only the kInLeanRecord ones.
+void write_record_fields(hid_t g, const Particles& all, bool lean) {
+  const std::size_t n = all.size();
+  for (std::size_t k = 0; k < std::size(kFields); ++k) {
+    const Field& fl = kFields[k];
+    if (!(fl.use & kInRecord) || (lean && !(fl.use & kInLeanRecord)) || fl.component != 0) continue;
+    const std::size_t c = static_cast<std::size_t>(fl.components);
+    std::visit(
+        [&](auto m) {
+          using T = std::decay_t<decltype((all.*m)[0])>;
+          std::vector<T> buf(c * n);
+          for (std::size_t j = 0; j < c; ++j)
+            std::visit(
+                [&](auto mj) {
+                  const auto& v = all.*mj;
+                  for (std::size_t r = 0; r < n; ++r) buf[c * r + j] = static_cast<T>(v[r]);
+                },
+                kFields[k + j].member);
+          hid_t mem = H5T_NATIVE_DOUBLE, file = H5T_IEEE_F64LE;
+          if constexpr (std::is_same_v<T, std::uint64_t>)
+            mem = H5T_NATIVE_UINT64, file = H5T_STD_U64LE;
+          if constexpr (std::is_same_v<T, std::uint8_t>)
+            mem = H5T_NATIVE_UINT8, file = H5T_STD_U8LE;
+          if (c == 1)
+            h5::write_chunked(g, fl.dataset, mem, file, buf.data(), {n}, {kChunkRows}, kLevel);
+          else
+            h5::write_chunked(g, fl.dataset, mem, file, buf.data(), {n, c}, {kChunkRows, c},
+                              kLevel);
+        },
+        fl.member);
+  }
 }
 
 // Concatenates the particle sets of the steps into one group with per-step offsets.
@@ -48,34 +72,13 @@ void write_sets(hid_t file, const char* group, std::span<const BoundaryStep> ste
     if (grad && (s.*grad).size() != 6 * p.size())
       throw RunError(fmt::format("boundary step {}: {} gradients for {} particles", s.step,
                                  (s.*grad).size() / 6, p.size()));
-    for (const auto& f : kDoubleFields)
-      (all.*f.member).insert((all.*f.member).end(), (p.*f.member).begin(), (p.*f.member).end());
-    all.id.insert(all.id.end(), p.id.begin(), p.id.end());
-    all.parent_id.insert(all.parent_id.end(), p.parent_id.begin(), p.parent_id.end());
-    all.type.insert(all.type.end(), p.type.begin(), p.type.end());
-    all.phase.insert(all.phase.end(), p.phase.begin(), p.phase.end());
+    append(all, p);
     if (grad) grads.insert(grads.end(), (s.*grad).begin(), (s.*grad).end());
     offsets.push_back(offsets.back() + p.size());
   }
   h5::Handle g = h5::create_group(file, group);
-  std::vector<std::size_t> idx(all.size());
-  for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
   write_vec1(g.get(), "Offsets", offsets, H5T_NATIVE_UINT64, H5T_STD_U64LE);
-  write_vec3(g.get(), "Coordinates", all, &Particles::x, &Particles::y, &Particles::z, idx);
-  write_vec3(g.get(), "Velocities", all, &Particles::vx, &Particles::vy, &Particles::vz, idx);
-  write_vec1(g.get(), "Masses", all.mass, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
-  write_vec1(g.get(), "Density", all.rho, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
-  write_vec1(g.get(), "ParticleIDs", all.id, H5T_NATIVE_UINT64, H5T_STD_U64LE);
-  write_vec1(g.get(), "ParticleType", all.type, H5T_NATIVE_UINT8, H5T_STD_U8LE);
-  if (lean) return;
-  write_vec3(g.get(), "Acceleration", all, &Particles::ax, &Particles::ay, &Particles::az, idx);
-  write_vec3(g.get(), "HydroAcceleration", all, &Particles::hax, &Particles::hay, &Particles::haz,
-             idx);
-  write_vec1(g.get(), "InternalEnergy", all.u, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
-  write_vec1(g.get(), "SmoothingLength", all.hsml, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
-  write_vec1(g.get(), "DuDt", all.dudt, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE);
-  write_vec1(g.get(), "ParentIDs", all.parent_id, H5T_NATIVE_UINT64, H5T_STD_U64LE);
-  write_vec1(g.get(), "Phase", all.phase, H5T_NATIVE_UINT8, H5T_STD_U8LE);
+  write_record_fields(g.get(), all, lean);
   if (grad)
     h5::write_chunked(g.get(), "Gradients", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, grads.data(),
                       {all.size(), 6}, {kChunkRows, 6}, kLevel);
@@ -101,57 +104,36 @@ void read_sets(hid_t file, const char* group, const std::string& name,
       if (!std::isfinite(x)) throw InputError(fmt::format("{}/{}: non-finite value", what, ds));
     return v;
   };
-  // A lean set (the near sources) has no accelerations, energies, smoothing lengths, parent IDs
-  // or phases: they read as zero.
-  auto full = [&](const char* ds, std::size_t cols) {
-    return lean ? std::vector<double>(n * cols, 0.0) : vec(ds, cols);
-  };
-  const auto pos = vec("Coordinates", 3), vel = vec("Velocities", 3), acc = full("Acceleration", 3),
-             hacc = full("HydroAcceleration", 3), mass = vec("Masses", 1),
-             u = full("InternalEnergy", 1), rho = vec("Density", 1),
-             hsml = full("SmoothingLength", 1), dudt = full("DuDt", 1);
+  // Every record field of the table, read into one set; a lean set (the near sources) has only
+  // the kInLeanRecord fields: the others read as zero.
+  Particles all;
+  all.resize(n);
+  for_each_field(all, [&](auto& v, const Field& f) {
+    if (!(f.use & kInRecord) || (lean && !(f.use & kInLeanRecord))) return;
+    const std::size_t c = static_cast<std::size_t>(f.components);
+    using T = std::decay_t<decltype(v[0])>;
+    std::vector<T> raw;
+    if constexpr (std::is_same_v<T, double>)
+      raw = vec(f.dataset, c);
+    else if constexpr (std::is_same_v<T, std::uint64_t>)
+      raw = h5::read_u64(g.get(), f.dataset, what);
+    else
+      raw = h5::read_u8(g.get(), f.dataset, what);
+    if (raw.size() != n * c)
+      throw InputError(
+          fmt::format("{}/{}: {} values, expected {}", what, f.dataset, raw.size(), n * c));
+    for (std::size_t i = 0; i < n; ++i) v[i] = raw[c * i + static_cast<std::size_t>(f.component)];
+  });
   const auto gr = grad ? vec("Gradients", 6) : std::vector<double>{};
-  const auto ids = h5::read_u64(g.get(), "ParticleIDs", what);
-  const auto par =
-      lean ? std::vector<std::uint64_t>(n, 0) : h5::read_u64(g.get(), "ParentIDs", what);
-  const auto type = h5::read_u8(g.get(), "ParticleType", what);
-  const auto phase = lean ? std::vector<std::uint8_t>(n, 0) : h5::read_u8(g.get(), "Phase", what);
-  if (ids.size() != n || par.size() != n || type.size() != n || phase.size() != n)
-    throw InputError(
-        fmt::format("{}: ParticleIDs, ParentIDs, ParticleType or Phase has a length "
-                    "other than {}",
-                    what, n));
+  for (std::size_t i = 0; i < n; ++i)
+    if (all.type[i] >= kNumTypes || !(all.mass[i] > 0))
+      throw InputError(fmt::format("{}: particle {} (ID {}) has type {} and mass {}", what, i,
+                                   all.id[i], all.type[i], all.mass[i]));
   for (std::size_t s = 0; s < steps.size(); ++s) {
     Particles& p = steps[s].*set;
     const std::size_t b = off[s], e = off[s + 1];
     p.resize(e - b);
-    for (std::size_t i = b; i < e; ++i) {
-      const std::size_t k = i - b;
-      if (type[i] >= kNumTypes || !(mass[i] > 0))
-        throw InputError(fmt::format("{}: particle {} (ID {}) has type {} and mass {}", what, i,
-                                     ids[i], type[i], mass[i]));
-      p.x[k] = pos[3 * i];
-      p.y[k] = pos[3 * i + 1];
-      p.z[k] = pos[3 * i + 2];
-      p.vx[k] = vel[3 * i];
-      p.vy[k] = vel[3 * i + 1];
-      p.vz[k] = vel[3 * i + 2];
-      p.ax[k] = acc[3 * i];
-      p.ay[k] = acc[3 * i + 1];
-      p.az[k] = acc[3 * i + 2];
-      p.hax[k] = hacc[3 * i];
-      p.hay[k] = hacc[3 * i + 1];
-      p.haz[k] = hacc[3 * i + 2];
-      p.mass[k] = mass[i];
-      p.u[k] = u[i];
-      p.rho[k] = rho[i];
-      p.hsml[k] = hsml[i];
-      p.dudt[k] = dudt[i];
-      p.id[k] = ids[i];
-      p.parent_id[k] = par[i];
-      p.type[k] = type[i];
-      p.phase[k] = phase[i];
-    }
+    for (std::size_t i = b; i < e; ++i) copy_row(p, i - b, all, i);
     if (grad)
       (steps[s].*grad)
           .assign(gr.begin() + static_cast<std::ptrdiff_t>(6 * b),

@@ -4,9 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
+#include <variant>
 
 #include "h5.hpp"
 #include "multizoom/core/error.hpp"
+#include "multizoom/core/fields.hpp"
 #include "multizoom/core/version.hpp"
 
 namespace multizoom::io {
@@ -16,64 +19,161 @@ namespace {
 void write_particles(hid_t file, const char* group, const Particles& p) {
   h5::Handle g = h5::create_group(file, group);
   const hsize_t n = p.size();
-  for (const auto& fld : kDoubleFields)
-    h5::write_doubles(g.get(), fld.name, (p.*fld.member).data(), n, 1);
-  h5::write_u64(g.get(), "id", p.id.data(), n);
-  h5::write_u64(g.get(), "parent_id", p.parent_id.data(), n);
-  h5::write_u8(g.get(), "type", p.type.data(), n);
-  h5::write_u8(g.get(), "phase", p.phase.data(), n);
+  for_each_field(p, [&](const auto& v, const Field& f) {
+    if (!(f.use & kInCheckpoint)) return;
+    using T = std::decay_t<decltype(v[0])>;
+    if constexpr (std::is_same_v<T, double>)
+      h5::write_doubles(g.get(), f.name, v.data(), n, 1);
+    else if constexpr (std::is_same_v<T, std::uint64_t>)
+      h5::write_u64(g.get(), f.name, v.data(), n);
+    else
+      h5::write_u8(g.get(), f.name, v.data(), n);
+  });
 }
 
+// Every checkpoint field of the table; a field not marked kRequired that the file lacks (written
+// by a version before it existed) reads as zero.
 Particles read_particles(hid_t file, const char* group, const std::string& name) {
   h5::Handle g = h5::open_group(file, group);
   const std::string pw = fmt::format("{}: /{}", name, group);
+  if (!h5::exists(g.get(), "id")) throw InputError(fmt::format("{}/id: dataset missing", pw));
+  const std::size_t n = h5::read_u64(g.get(), "id", pw).size();
   Particles p;
-  for (const auto& fld : kDoubleFields) p.*fld.member = h5::read_doubles(g.get(), fld.name, pw);
-  p.id = h5::read_u64(g.get(), "id", pw);
-  // Absent in checkpoints of versions before zoom splitting: no parents.
-  p.parent_id = h5::exists(g.get(), "parent_id") ? h5::read_u64(g.get(), "parent_id", pw)
-                                                 : std::vector<std::uint64_t>(p.id.size(), 0);
-  p.type = h5::read_u8(g.get(), "type", pw);
-  p.phase = h5::read_u8(g.get(), "phase", pw);
-  for (const auto& fld : kDoubleFields)
-    if ((p.*fld.member).size() != p.id.size())
-      throw InputError(fmt::format("{}/{}: length differs from /{}/id", pw, fld.name, group));
-  if (p.type.size() != p.id.size() || p.phase.size() != p.id.size() ||
-      p.parent_id.size() != p.id.size())
-    throw InputError(
-        fmt::format("{}/type, phase, parent_id: length differs from /{}/id", pw, group));
+  p.resize(n);
+  for_each_field(p, [&](auto& v, const Field& f) {
+    if (!(f.use & kInCheckpoint)) return;
+    if (!(f.use & kRequired) && !h5::exists(g.get(), f.name)) return;
+    using T = std::decay_t<decltype(v[0])>;
+    if constexpr (std::is_same_v<T, double>)
+      v = h5::read_doubles(g.get(), f.name, pw);
+    else if constexpr (std::is_same_v<T, std::uint64_t>)
+      v = h5::read_u64(g.get(), f.name, pw);
+    else
+      v = h5::read_u8(g.get(), f.name, pw);
+  });
+  // Lengths once every dataset is known to be there (a missing one is named first).
+  for_each_field(p, [&](const auto& v, const Field& f) {
+    if (v.size() != n)
+      throw InputError(fmt::format("{}/{}: length differs from /{}/id", pw, f.name, group));
+  });
   return p;
 }
 
 // Checks a checkpoint's particles as strictly as ICs: at least one (for the particles), finite
-// state, positive masses, known types and phases, unique IDs, non-negative gas fields.
+// state, every field within its range (the table's: positive masses, known types and phases,
+// non-negative gas fields), unique IDs.
 void validate_particles(const Particles& p, const std::string& where, bool need_particles) {
   if (need_particles && p.size() == 0)
     throw InputError(fmt::format("{}: holds no particles", where));
-  for (const auto& fld : kDoubleFields)
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (!std::isfinite((p.*fld.member)[i]))
-        throw InputError(fmt::format("{}/{}: non-finite value {} of particle ID {}", where,
-                                     fld.name, (p.*fld.member)[i], p.id[i]));
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i = 0; i < p.size(); ++i)
     if (!(p.mass[i] > 0))
       throw InputError(fmt::format("{}/mass: mass {} of particle ID {} is not positive", where,
                                    p.mass[i], p.id[i]));
-    if (p.type[i] >= kNumTypes)
-      throw InputError(fmt::format("{}/type: type {} of particle ID {} is not 0..{}", where,
-                                   p.type[i], p.id[i], kNumTypes - 1));
-    if (p.phase[i] > 1)
-      throw InputError(fmt::format("{}/phase: phase {} of particle ID {} is not 0 or 1", where,
-                                   p.phase[i], p.id[i]));
-    if (p.u[i] < 0 || p.rho[i] < 0 || p.hsml[i] < 0)
-      throw InputError(
-          fmt::format("{}: particle ID {} has a negative u, rho or hsml", where, p.id[i]));
-  }
+  for_each_field(p, [&](const auto& v, const Field& f) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double x = static_cast<double>(v[i]);
+      if (!std::isfinite(x))
+        throw InputError(
+            fmt::format("{}/{}: non-finite value {} of particle ID {}", where, f.name, x, p.id[i]));
+      if (x < f.lo || x > f.hi)
+        throw InputError(fmt::format("{}/{}: value {} of particle ID {} is outside [{}, {}]", where,
+                                     f.name, x, p.id[i], f.lo, f.hi));
+    }
+  });
   std::vector<std::uint64_t> sorted = p.id;
   std::sort(sorted.begin(), sorted.end());
   const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
   if (dup != sorted.end())
     throw InputError(fmt::format("{}/id: ID {} appears more than once", where, *dup));
+}
+
+// /Modules/<name>: one attribute per entry, and Entries ("key:u64,key:f64,key:str") naming them
+// with their types, so that integers come back as integers.
+void write_modules(hid_t file, const std::vector<ModuleState>& modules) {
+  if (modules.empty()) return;
+  h5::Handle root = h5::create_group(file, "Modules");
+  for (const ModuleState& m : modules) {
+    h5::Handle g = h5::create_group(root.get(), m.module);
+    std::string entries;
+    for (const auto& [k, v] : m.entries) {
+      if (k.find_first_of(",:") != std::string::npos)
+        throw RunError(fmt::format("module {}: state key '{}' contains ',' or ':'", m.module, k));
+      entries += (entries.empty() ? "" : ",") + k;
+      if (const auto* u = std::get_if<std::uint64_t>(&v)) {
+        entries += ":u64";
+        h5::write_attr_u64(g.get(), k, {*u});
+      } else if (const auto* d = std::get_if<double>(&v)) {
+        entries += ":f64";
+        h5::write_attr(g.get(), k, *d);
+      } else {
+        entries += ":str";
+        h5::write_attr(g.get(), k, std::get<std::string>(v));
+      }
+    }
+    h5::write_attr(g.get(), "Entries", entries);
+  }
+}
+
+std::vector<ModuleState> read_modules(hid_t file, const std::string& name) {
+  std::vector<ModuleState> out;
+  h5::Handle root = h5::open_group(file, "Modules");
+  std::vector<std::string> groups;
+  H5Literate(
+      root.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t, const char* n, const H5L_info_t*, void* data) -> herr_t {
+        static_cast<std::vector<std::string>*>(data)->push_back(n);
+        return 0;
+      },
+      &groups);
+  for (const std::string& gname : groups) {
+    h5::Handle g = h5::open_group(root.get(), gname);
+    const std::string what = fmt::format("{}: /Modules/{}", name, gname);
+    ModuleState m;
+    m.module = gname;
+    const std::string entries = h5::read_attr_string(g.get(), "Entries", what);
+    std::size_t start = 0;
+    while (start < entries.size()) {
+      const std::size_t end = std::min(entries.find(',', start), entries.size());
+      const std::string item = entries.substr(start, end - start);
+      start = end + 1;
+      const std::size_t colon = item.rfind(':');
+      if (colon == std::string::npos)
+        throw InputError(fmt::format("{}/Entries: '{}' has no type", what, item));
+      const std::string key = item.substr(0, colon), type = item.substr(colon + 1);
+      if (type == "u64") {
+        const auto v = h5::read_attr_u64(g.get(), key, what);
+        if (v.size() != 1) throw InputError(fmt::format("{}/{}: expected one value", what, key));
+        m.set(key, v[0]);
+      } else if (type == "f64") {
+        m.set(key, h5::read_attr_double(g.get(), key, what));
+      } else if (type == "str") {
+        m.set(key, h5::read_attr_string(g.get(), key, what));
+      } else {
+        throw InputError(fmt::format("{}/Entries: unknown type '{}' of '{}'", what, type, key));
+      }
+    }
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+// Checkpoints written before the module seam: the zoom's counters zoom_* become module "zoom"'s
+// entries, zoom_next_id the run's next ID.
+std::vector<ModuleState> legacy_modules(RunState& s) {
+  ModuleState zoom;
+  zoom.module = "zoom";
+  std::vector<std::pair<std::string, double>> kept;
+  for (const auto& [k, v] : s.counters) {
+    if (k == "zoom_next_id")
+      s.next_id = static_cast<std::uint64_t>(v);
+    else if (k.starts_with("zoom_"))
+      zoom.set(k.substr(5), v);
+    else
+      kept.emplace_back(k, v);
+  }
+  s.counters = kept;
+  if (zoom.entries.empty()) return {};
+  return {zoom};
 }
 
 }  // namespace
@@ -107,6 +207,8 @@ void write_checkpoint(const std::filesystem::path& file, const Particles& p, con
       h5::write_attr(st.get(), "CounterNames", names);
       h5::write_attr(st.get(), "CounterValues", values);
     }
+    h5::write_attr_u64(st.get(), "NextID", {s.next_id});
+    write_modules(f.get(), s.modules);
     write_particles(f.get(), "Particles", p);
     if (ghosts.size() > 0) write_particles(f.get(), "Ghosts", ghosts);
     h5::commit(f, tmp, final_path);
@@ -164,6 +266,8 @@ Particles read_checkpoint(const std::filesystem::path& file, RunState& s, Partic
       start = end + 1;
     }
   }
+  s.next_id = H5Aexists(st.get(), "NextID") > 0 ? count("NextID") : 0;
+  s.modules = h5::exists(f.get(), "Modules") ? read_modules(f.get(), name) : legacy_modules(s);
   Particles p = read_particles(f.get(), "Particles", name);
   validate_particles(p, name + ": /Particles", true);
   if (ghosts) {

@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <type_traits>
+#include <variant>
 
 #include "h5.hpp"
 #include "multizoom/core/error.hpp"
+#include "multizoom/core/fields.hpp"
 #include "multizoom/core/version.hpp"
 
 namespace multizoom::io {
@@ -170,41 +173,36 @@ Snapshot read_snapshot(const std::filesystem::path& path) {
       p.push_back(static_cast<std::uint8_t>(t), ids[i], mass[i],
                   {pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]},
                   {vel[3 * i], vel[3 * i + 1], vel[3 * i + 2]});
-    if (h5::exists(grp.get(), "ParentIDs")) {
-      check_shape("ParentIDs", 1);
-      const auto par = h5::read_u64(grp.get(), "ParentIDs", what);
-      std::copy(par.begin(), par.end(), p.parent_id.begin() + static_cast<std::ptrdiff_t>(first));
-    }
-    if (t == static_cast<int>(Species::Gas)) {
-      // Optional gas fields: each finite and non-negative where present.
-      auto optional_field = [&](const char* ds, std::vector<double>& dst) {
-        if (!h5::exists(grp.get(), ds)) return;
-        check_shape(ds, 1);
-        const auto v = h5::read_doubles(grp.get(), ds, what);
-        require_finite(v, file, "/" + g + "/" + ds, 1);
-        for (std::size_t i = 0; i < n; ++i) {
-          if (v[i] < 0)
-            throw InputError(fmt::format("{}/{}: value {} of particle {} (ID {}) is negative", what,
-                                         ds, v[i], i, ids[i]));
-          dst[first + i] = v[i];
-        }
-      };
-      optional_field("InternalEnergy", p.u);
-      optional_field("Density", p.rho);
-      optional_field("SmoothingLength", p.hsml);
-      if (h5::exists(grp.get(), "Phase")) {
-        check_shape("Phase", 1);
-        const auto ph = h5::read_u8(grp.get(), "Phase", what);
-        for (std::size_t i = 0; i < n; ++i) {
-          if (ph[i] > 1)
-            throw InputError(
-                fmt::format("{}/Phase: value {} of particle {} (ID {}) is not 0 (warm) "
-                            "or 1 (cold)",
-                            what, ph[i], i, ids[i]));
-          p.phase[first + i] = ph[i];
-        }
+    // The table's optional snapshot fields this type carries (ParentIDs, the gas fields, ...):
+    // each checked against the field's range where present, zero where absent.
+    for_each_field(p, [&](auto& dst, const Field& fl) {
+      if (!(fl.use & kInSnapshot) || (fl.use & kGravityOutput) || !(fl.types & type_bit(t))) return;
+      const std::string ds = fl.dataset;
+      if (ds == "Coordinates" || ds == "Velocities" || ds == "ParticleIDs" || ds == "Masses")
+        return;  // read above
+      if (!h5::exists(grp.get(), ds)) return;
+      check_shape(ds, static_cast<std::size_t>(fl.components));
+      using T = std::decay_t<decltype(dst[0])>;
+      std::vector<T> v;
+      if constexpr (std::is_same_v<T, double>) {
+        v = h5::read_doubles(grp.get(), ds, what);
+        require_finite(v, file, "/" + g + "/" + ds, static_cast<std::size_t>(fl.components));
+      } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+        v = h5::read_u64(grp.get(), ds, what);
+      } else {
+        v = h5::read_u8(grp.get(), ds, what);
       }
-    }
+      const std::size_t c = static_cast<std::size_t>(fl.components);
+      for (std::size_t i = 0; i < n; ++i) {
+        const T x = v[c * i + static_cast<std::size_t>(fl.component)];
+        if (static_cast<double>(x) < fl.lo || static_cast<double>(x) > fl.hi)
+          throw InputError(fmt::format(
+              "{}/{}: value {} of particle {} (ID {}) is outside the valid range [{}, {}]{}", what,
+              ds, static_cast<double>(x), i, ids[i], fl.lo, fl.hi,
+              ds == "Phase" ? " (0 warm, 1 cold)" : ""));
+        dst[first + i] = x;
+      }
+    });
   }
   // Unique IDs across all types.
   std::vector<std::uint64_t> sorted = p.id;
@@ -294,6 +292,47 @@ void gather1(const std::vector<std::size_t>& idx, const std::vector<T>& a, std::
   for (std::size_t k = 0; k < idx.size(); ++k) out[k] = a[idx[k]];
 }
 
+// The table's snapshot datasets of type t (fields of the same dataset are its columns), in table
+// order: gravity fields only when `with_gravity`, kIfNonZero fields only when some value is not 0.
+void write_fields(hid_t g, const Particles& p, const std::vector<std::size_t>& idx, int t,
+                  bool with_gravity) {
+  const hsize_t n = idx.size();
+  std::vector<double> buf;
+  std::vector<std::uint64_t> ids;
+  std::vector<std::uint8_t> bytes;
+  for (std::size_t k = 0; k < std::size(kFields); ++k) {
+    const Field& fl = kFields[k];
+    if (!(fl.use & kInSnapshot) || !(fl.types & type_bit(t)) || fl.component != 0) continue;
+    if ((fl.use & kGravityOutput) && !with_gravity) continue;
+    const std::size_t c = static_cast<std::size_t>(fl.components);
+    auto gather = [&](auto& out) {
+      out.assign(c * n, 0);
+      for (std::size_t j = 0; j < c; ++j)
+        std::visit(
+            [&](auto m) {
+              const auto& v = p.*m;
+              for (std::size_t r = 0; r < n; ++r)
+                out[c * r + j] = static_cast<std::decay_t<decltype(out[0])>>(v[idx[r]]);
+            },
+            kFields[k + j].member);
+    };
+    auto nonzero = [&](const auto& v) {
+      return !(fl.use & kIfNonZero) ||
+             std::any_of(v.begin(), v.end(), [](auto x) { return x != 0; });
+    };
+    if (std::holds_alternative<std::vector<double> Particles::*>(fl.member)) {
+      gather(buf);
+      if (nonzero(buf)) h5::write_doubles(g, fl.dataset, buf.data(), n, c);
+    } else if (std::holds_alternative<std::vector<std::uint64_t> Particles::*>(fl.member)) {
+      gather(ids);
+      if (nonzero(ids)) h5::write_u64(g, fl.dataset, ids.data(), n);
+    } else {
+      gather(bytes);
+      if (nonzero(bytes)) h5::write_u8(g, fl.dataset, bytes.data(), n);
+    }
+  }
+}
+
 template <class Body>
 void write_atomically(const std::filesystem::path& file, Body body) {
   const std::string final_path = file.string();
@@ -318,41 +357,11 @@ void write_atomically(const std::filesystem::path& file, Body body) {
 void write_snapshot(const std::filesystem::path& file, const Particles& p, const WriteInfo& info) {
   write_atomically(file, [&](hid_t f) {
     write_header_and_units(f, p, info);
-    std::vector<double> buf;
-    std::vector<std::uint64_t> ids;
     for (int t = 0; t < kNumTypes; ++t) {
       const auto idx = indices_of_type(p, t);
       if (idx.empty()) continue;
       h5::Handle g = h5::create_group(f, group_name(t));
-      const hsize_t n = idx.size();
-      gather3(idx, p.x, p.y, p.z, buf);
-      h5::write_doubles(g.get(), "Coordinates", buf.data(), n, 3);
-      gather3(idx, p.vx, p.vy, p.vz, buf);
-      h5::write_doubles(g.get(), "Velocities", buf.data(), n, 3);
-      gather1(idx, p.id, ids);
-      h5::write_u64(g.get(), "ParticleIDs", ids.data(), n);
-      gather1(idx, p.parent_id, ids);
-      if (std::any_of(ids.begin(), ids.end(), [](std::uint64_t v) { return v != 0; }))
-        h5::write_u64(g.get(), "ParentIDs", ids.data(), n);
-      gather1(idx, p.mass, buf);
-      h5::write_doubles(g.get(), "Masses", buf.data(), n, 1);
-      if (t == static_cast<int>(Species::Gas)) {
-        gather1(idx, p.u, buf);
-        h5::write_doubles(g.get(), "InternalEnergy", buf.data(), n, 1);
-        gather1(idx, p.rho, buf);
-        h5::write_doubles(g.get(), "Density", buf.data(), n, 1);
-        gather1(idx, p.hsml, buf);
-        h5::write_doubles(g.get(), "SmoothingLength", buf.data(), n, 1);
-        std::vector<std::uint8_t> ph;
-        gather1(idx, p.phase, ph);
-        h5::write_u8(g.get(), "Phase", ph.data(), n);
-      }
-      if (info.with_gravity) {
-        gather3(idx, p.ax, p.ay, p.az, buf);
-        h5::write_doubles(g.get(), "Acceleration", buf.data(), n, 3);
-        gather1(idx, p.pot, buf);
-        h5::write_doubles(g.get(), "Potential", buf.data(), n, 1);
-      }
+      write_fields(g.get(), p, idx, t, info.with_gravity);
     }
     for (const ExtraGroup& e : info.extra) {
       h5::Handle g = h5::create_group(f, e.group);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "multizoom/core/error.hpp"
+#include "multizoom/core/fields.hpp"
 #include "multizoom/zoom/gradients.hpp"
 #include "multizoom/zoom/split.hpp"
 
@@ -80,11 +81,7 @@ Particles make_child_ics(Particles& parent, const ChildIcParams& prm, ChildIcSta
   std::vector<std::size_t> sub_gas, sub_gas_in_parent;
   for (std::size_t j = 0; j < sel.size(); ++j) {
     const std::size_t i = sel[j];
-    for (const auto& f : kDoubleFields) (sub.*f.member)[j] = (parent.*f.member)[i];
-    sub.id[j] = parent.id[i];
-    sub.parent_id[j] = parent.parent_id[i];
-    sub.type[j] = parent.type[i];
-    sub.phase[j] = parent.phase[i];
+    copy_row(sub, j, parent, i);
     if (sub.type[j] == gas_t) {
       sub_gas.push_back(j);
       sub_gas_in_parent.push_back(i);
@@ -119,14 +116,10 @@ Particles make_child_ics(Particles& parent, const ChildIcParams& prm, ChildIcSta
     const double x = nearest_image(all.x[i], 0, prm), y = nearest_image(all.y[i], 1, prm),
                  z = nearest_image(all.z[i], 2, prm);
     if (!prm.region.contains(x, y, z)) continue;
-    for (const auto& f : kDoubleFields) (out.*f.member)[n] = (all.*f.member)[i];
+    copy_row(out, n, all, i);
     out.x[n] = wrap_into_box(x, prm.box[0]);
     out.y[n] = wrap_into_box(y, prm.box[1]);
     out.z[n] = wrap_into_box(z, prm.box[2]);
-    out.id[n] = all.id[i];
-    out.parent_id[n] = all.parent_id[i];
-    out.type[n] = all.type[i];
-    out.phase[n] = all.phase[i];
     ++n;
   }
   out.resize(n);

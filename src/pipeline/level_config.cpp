@@ -205,8 +205,7 @@ Pipeline load_pipeline(const fs::path& file) {
   return pl;
 }
 
-leapfrog::RunConfig level_config(const Pipeline& pl, std::size_t k,
-                                 const leapfrog::RunConfig* parent) {
+run::RunConfig level_config(const Pipeline& pl, std::size_t k, const run::RunConfig* parent) {
   const Level& L = pl.levels[k];
   const fs::path base = L.config.parent_path();
   const std::string origin =
@@ -248,7 +247,7 @@ leapfrog::RunConfig level_config(const Pipeline& pl, std::size_t k,
     set2(tree, "record", "size", YAML::Node(next.size));
   }
   if (k > 0 && parent) {
-    const leapfrog::RunConfig& P = *parent;
+    const run::RunConfig& P = *parent;
     if (L.replay)
       for (const auto& kv : L.replay) set2(tree, "replay", kv.first.as<std::string>(), kv.second);
     set2(tree, "replay", "dir", YAML::Node((P.out_dir / "boundary").string()));
@@ -286,7 +285,7 @@ leapfrog::RunConfig level_config(const Pipeline& pl, std::size_t k,
            YAML::Node(P.gravity.softening * L.softening_ratio.value_or(kDefaultRatio)));
     }
   }
-  return leapfrog::parse_run_config(tree, origin, base, {});
+  return run::parse_run_config(tree, origin, base, {});
 }
 
 }  // namespace multizoom::pipeline

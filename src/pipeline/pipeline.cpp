@@ -14,8 +14,8 @@
 #include "multizoom/core/output_lock.hpp"
 #include "multizoom/io/checkpoint.hpp"
 #include "multizoom/io/snapshot.hpp"
-#include "multizoom/leapfrog/run.hpp"
 #include "multizoom/pipeline/child_ics.hpp"
+#include "multizoom/run/run.hpp"
 
 namespace multizoom::pipeline {
 
@@ -91,10 +91,10 @@ void write_done(const fs::path& out, const std::string& print, const LevelSummar
 }
 
 // Writes the ICs of a from_parent level.
-void make_from_parent(const leapfrog::RunConfig& P, const leapfrog::RunConfig& C, const Level& L,
+void make_from_parent(const run::RunConfig& P, const run::RunConfig& C, const Level& L,
                       const fs::path& file) {
   std::array<double, 3> box{};
-  Particles parent = leapfrog::load_initial_conditions(P, box);
+  Particles parent = run::load_initial_conditions(P, box);
   ChildIcParams prm;
   prm.refine = L.refine;
   prm.region = zoom::Region::centred(L.center, L.size);
@@ -124,7 +124,7 @@ void make_from_parent(const leapfrog::RunConfig& P, const leapfrog::RunConfig& C
 
 std::vector<LevelSummary> run_pipeline(const Pipeline& pl, long long threads) {
   // Every configuration first, so that bad input stops the pipeline before anything runs.
-  std::vector<leapfrog::RunConfig> cfg;
+  std::vector<run::RunConfig> cfg;
   for (std::size_t k = 0; k < pl.levels.size(); ++k) {
     cfg.push_back(level_config(pl, k, k ? &cfg[k - 1] : nullptr));
     for (std::size_t j = 0; j < k; ++j)
@@ -135,7 +135,7 @@ std::vector<LevelSummary> run_pipeline(const Pipeline& pl, long long threads) {
   std::vector<LevelSummary> out;
   bool rerun_rest = false;
   for (std::size_t k = 0; k < cfg.size(); ++k) {
-    const leapfrog::RunConfig& c = cfg[k];
+    const run::RunConfig& c = cfg[k];
     const Level& L = pl.levels[k];
     const std::string print = fingerprint(emit(c.used));
     LevelSummary s;
@@ -176,7 +176,7 @@ std::vector<LevelSummary> run_pipeline(const Pipeline& pl, long long threads) {
     const long long n_threads = threads > 0 ? threads : c.threads;
     if (n_threads > 0) omp_set_num_threads(static_cast<int>(n_threads));
     const auto t0 = std::chrono::steady_clock::now();
-    leapfrog::run(c, ckpt, true);
+    run::run(c, ckpt, true);
     s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     s.status = ckpt ? "resumed" : "ran";
     if (!read_zoom_csv(c.out_dir / "zoom.csv", s)) {

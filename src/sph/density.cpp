@@ -138,9 +138,10 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
     tvz.resize(nm);
     for (std::size_t j = 0; j < nm; ++j) {
       const auto [src, i] = gt.member(p, ghosts, t.index[j]);
-      tvx[j] = src->vx[i];
-      tvy[j] = src->vy[i];
-      tvz[j] = src->vz[i];
+      const bool own = !gt.is_ghost(t.index[j]);
+      tvx[j] = own ? gt.kin.vx[i] : src->vx[i];
+      tvy[j] = own ? gt.kin.vy[i] : src->vy[i];
+      tvz[j] = own ? gt.kin.vz[i] : src->vz[i];
     }
   }
 
@@ -248,8 +249,8 @@ DensityStats density_on_tree(const GasTree& gt, Particles& p, const Particles& g
         count_sum += static_cast<double>(s.count);
         if (grad)
           velocity_gradients(t, tvx, tvy, tvz, per, prm.kernel, p.x[i], p.y[i], p.z[i],
-                             {p.vx[i], p.vy[i], p.vz[i]}, H, s.rho, stack, grad->div[i],
-                             grad->curl[i]);
+                             {gt.kin.vx[i], gt.kin.vy[i], gt.kin.vz[i]}, H, s.rho, stack,
+                             grad->div[i], grad->curl[i]);
       }
     }
   }

@@ -41,7 +41,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
                           const Periodicity& per, const ForceParams& prm,
                           const VelocityGradients* grad, std::vector<double>& hax,
                           std::vector<double>& hay, std::vector<double>& haz,
-                          std::vector<double>& dudt, Scratch& scratch) {
+                          std::vector<double>& dudt, Scratch& scratch, double* h_over_vsig) {
   ForceStats out;
   const std::size_t n_all = p.size();
   for (auto* v : {&hax, &hay, &haz, &dudt}) v->assign(n_all, 0.0);
@@ -64,15 +64,16 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
     const std::size_t j = static_cast<std::size_t>(js);
     const auto [src, i] = gt.member(p, ghosts, t.index[j]);
     ghost[j] = gt.is_ghost(t.index[j]);
+    const bool own = !ghost[j];
     ForceState& s = S[j];
     s.H = src->hsml[i];
     s.rho = src->rho[i];
-    const double P = (prm.gamma - 1.0) * src->rho[i] * src->u[i];
+    const double P = (prm.gamma - 1.0) * src->rho[i] * (own ? gt.kin.u[i] : src->u[i]);
     s.c = std::sqrt(prm.gamma * P / src->rho[i]);
     s.pr = P / (src->rho[i] * src->rho[i]);
-    s.vx = src->vx[i];
-    s.vy = src->vy[i];
-    s.vz = src->vz[i];
+    s.vx = own ? gt.kin.vx[i] : src->vx[i];
+    s.vy = own ? gt.kin.vy[i] : src->vy[i];
+    s.vz = own ? gt.kin.vz[i] : src->vz[i];
     s.fb = 1.0;
     if (prm.balsara && !ghost[j]) {
       const double dv = std::abs(grad->div[i]);
@@ -218,6 +219,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
         haz[i] = fs.az;
         dudt[i] = fs.du;
         min_dt = std::min(min_dt, S[a].H / fs.vsig);
+        if (h_over_vsig) h_over_vsig[i] = S[a].H / fs.vsig;
       }
     }
   }

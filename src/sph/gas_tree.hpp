@@ -1,10 +1,13 @@
 #pragma once
-// Private: the gas particles of a Particles set plus the ghosts, and one octree over all of them,
-// as the density and force loops both need them. Members are numbered 0..n_gas-1 for the gas of
-// p (in p's order) and n_gas.. for the ghosts; tree.index[j] is that member number. The root cube
-// is the periodic box when every axis is periodic, else the bounding cube.
+// Private: the SPH members of a Particles set (a selection of its gas: all gas by default) plus the
+// ghosts, and one octree over all of them, as the density and force loops both need them. Members
+// are numbered 0..n_gas-1 for the selected particles of p (in the selection's order) and n_gas..
+// for the ghosts; tree.index[j] is that member number. The root cube is the periodic box when
+// every axis is periodic, else the bounding cube. The velocities and energies of p's members are
+// read through `kin` (p's own arrays, or the run's predicted ones).
 #include <algorithm>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "multizoom/core/parallel.hpp"
@@ -27,6 +30,8 @@ struct GasTree {
   std::size_t n_ghost = 0;       // ghosts are members n_gas..n_gas+n_ghost-1, index k - n_gas
   Octree tree;                   // over every member (topology, cells and members only)
 
+  Kinematics kin;  // velocities and energies of p's members (indexed as p)
+
   GasTree() = default;
   GasTree(const Particles& p, const Particles& ghosts, const Periodicity& per) {
     build(p, ghosts, per);
@@ -42,6 +47,21 @@ struct GasTree {
       ng += p.type[i] == static_cast<std::uint8_t>(Species::Gas) ? 1 : 0;
     }
     gas.resize(ng);
+    finish_build(p, ghosts, per, {});
+  }
+
+  // (Re)builds over the members `members` of p (indices, increasing) and the ghosts.
+  void build(const Particles& p, std::span<const std::size_t> members, const Particles& ghosts,
+             const Periodicity& per, const Kinematics& view) {
+    gas.assign(members.begin(), members.end());
+    finish_build(p, ghosts, per, view);
+  }
+
+ private:
+  void finish_build(const Particles& p, const Particles& ghosts, const Periodicity& per,
+                    const Kinematics& view) {
+    const std::size_t np = p.size();
+    kin = view.vx ? view : Kinematics{p.vx.data(), p.vy.data(), p.vz.data(), p.u.data()};
     n_ghost = 0;
     if (gas.empty()) {
       tree = Octree{};
@@ -76,6 +96,7 @@ struct GasTree {
     build_octree(tree, x, y, z, m, n, lo, size, kGasLeafSize, false);
   }
 
+ public:
   std::size_t n_gas() const {
     return gas.size();
   }
@@ -97,11 +118,20 @@ struct GasTree {
   std::vector<double> cx_, cy_, cz_, cm_;  // members' coordinates and masses when copied
 };
 
-// The workspace's gas tree, (re)built over p and the ghosts (created on first use).
+// The workspace's gas tree, (re)built over all the gas of p and the ghosts.
 inline GasTree& rebuilt_gas_tree(HydroWorkspace& ws, const Particles& p, const Particles& ghosts,
                                  const Periodicity& per) {
   if (!ws.tree) ws.tree = std::make_unique<GasTree>();
   ws.tree->build(p, ghosts, per);
+  return *ws.tree;
+}
+
+// The workspace's gas tree, (re)built over the members of p and the ghosts (created on first use).
+inline GasTree& rebuilt_gas_tree(HydroWorkspace& ws, const Particles& p,
+                                 std::span<const std::size_t> members, const Particles& ghosts,
+                                 const Periodicity& per, const Kinematics& kin) {
+  if (!ws.tree) ws.tree = std::make_unique<GasTree>();
+  ws.tree->build(p, members, ghosts, per, kin);
   return *ws.tree;
 }
 
@@ -121,6 +151,7 @@ ForceStats forces_on_tree(const GasTree& gt, const Particles& p, const Particles
                           const Periodicity& per, const ForceParams& prm,
                           const VelocityGradients* grad, std::vector<double>& hax,
                           std::vector<double>& hay, std::vector<double>& haz,
-                          std::vector<double>& dudt, Scratch& scratch);
+                          std::vector<double>& dudt, Scratch& scratch,
+                          double* h_over_vsig = nullptr);
 
 }  // namespace multizoom::sph

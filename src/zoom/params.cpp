@@ -11,11 +11,13 @@ config::Section record_schema() {
   using config::key;
   using config::Kind;
   config::Section s{"record", {}};
-  s.keys.push_back(key("center", Kind::Triple, std::nullopt,
-                       "centre of the cubic zoom region whose boundary is recorded"));
+  s.keys.push_back(
+      key("center", Kind::Triple, std::nullopt,
+          "centre of the cubic zoom region whose boundary is recorded (top-level frame; "
+          "required with size)"));
   s.keys.push_back(key("size", Kind::Double, std::nullopt,
-                       "side of the zoom region (recording is on when given)", 0.0, INFINITY,
-                       true));
+                       "side of the zoom region (recording is on when given; docs/multizoom.md)",
+                       0.0, INFINITY, true));
   s.keys.push_back(
       key("grid", Kind::Int, "0",
           "tidal-grid nodes per side (0: region side / (2 mean particle spacings) + 1, or / (1 "
@@ -43,11 +45,14 @@ config::Section replay_schema() {
   using config::key;
   using config::Kind;
   config::Section s{"replay", {}};
-  s.keys.push_back(key("dir", Kind::String, std::nullopt,
-                       "folder of the parent's boundary files (replay is on when given)"));
-  s.keys.push_back(key("refine", Kind::Int, "8",
-                       "children per parent particle for inflow and ghosts: 1, 8 (paper), 27", 1,
-                       1000));
+  s.keys.push_back(
+      key("dir", Kind::String, std::nullopt,
+          "folder of the parent's boundary files (replay is on when given; relative to the "
+          "configuration file; docs/multizoom.md)"));
+  s.keys.push_back(
+      key("refine", Kind::Int, "8",
+          "children per parent particle for inflow and ghosts: a cube, 1, 8 (paper), 27, ...", 1,
+          1000));
   s.keys.push_back(key("time_interpolation", Kind::String, "linear",
                        "tidal field between records: linear, or none (the latest record, as the "
                        "paper)"));

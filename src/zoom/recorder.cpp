@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include "multizoom/core/error.hpp"
+#include "multizoom/core/fields.hpp"
 #include "multizoom/zoom/gradients.hpp"
 
 namespace multizoom::zoom {
@@ -226,17 +227,7 @@ RecordStats Recorder::record(std::uint64_t step, double time, const Particles& p
         sources.push_back(i);
     grads = sph_gradients(p, targets, sources, per_, kernel_);
   }
-  auto copy = [&](const std::vector<std::size_t>& idx, Particles& out) {
-    out.resize(idx.size());
-    for (std::size_t k = 0; k < idx.size(); ++k) {
-      const std::size_t i = idx[k];
-      for (const auto& f : kDoubleFields) (out.*f.member)[k] = (p.*f.member)[i];
-      out.id[k] = p.id[i];
-      out.parent_id[k] = p.parent_id[i];
-      out.type[k] = p.type[i];
-      out.phase[k] = p.phase[i];
-    }
-  };
+  auto copy = [&](const std::vector<std::size_t>& idx, Particles& out) { out = select(p, idx); };
   copy(ghosts, rec.ghosts);
   rec.ghost_grad.assign(grads.begin(),
                         grads.begin() + static_cast<std::ptrdiff_t>(6 * ghosts.size()));
@@ -254,7 +245,7 @@ RecordStats Recorder::record(std::uint64_t step, double time, const Particles& p
   RecordStats st{inflow.size(), ghosts.size()};
   // Bytes held until the flush (and, per file, by the replay's cache): particles at their
   // in-memory size, gradients, the grid.
-  constexpr std::size_t per_particle = std::size(kDoubleFields) * sizeof(double) + 2 * 8 + 2;
+  const std::size_t per_particle = particle_bytes();
   pending_bytes_ += (rec.inflow.size() + rec.ghosts.size() + rec.sources.size()) * per_particle +
                     (rec.inflow_grad.size() + rec.ghost_grad.size()) * sizeof(double) +
                     rec.tidal.size() * sizeof(float);

@@ -99,21 +99,4 @@ void interpolate_cubic_add(const float* field, int n, const Region& r, double x,
   }
 }
 
-Random::Random(std::uint64_t seed, std::uint64_t stream)
-    : s_(seed * 0x9E3779B97F4A7C15ull ^ (stream + 0x632BE59BD9B4E019ull) * 0xBF58476D1CE4E5B9ull) {}
-
-std::uint64_t Random::bits() {
-  std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-double Random::normal() {
-  double u1 = uniform();
-  while (u1 <= 0) u1 = uniform();
-  const double u2 = uniform();
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-}
-
 }  // namespace multizoom::zoom

@@ -7,31 +7,13 @@
 #include <cmath>
 
 #include "multizoom/core/error.hpp"
+#include "multizoom/core/fields.hpp"
 #include "multizoom/core/parallel.hpp"
 #include "multizoom/gravity/direct.hpp"
 
 namespace multizoom::zoom {
 
 namespace {
-
-// Keeps the particles i of p for which keep(i) holds (asked in increasing i), in order.
-template <class Keep>
-void keep_if(Particles& p, Keep&& keep) {
-  std::size_t w = 0;
-  const std::size_t n = p.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!keep(i)) continue;
-    if (w != i) {
-      for (const auto& f : kDoubleFields) (p.*f.member)[w] = (p.*f.member)[i];
-      p.id[w] = p.id[i];
-      p.parent_id[w] = p.parent_id[i];
-      p.type[w] = p.type[i];
-      p.phase[w] = p.phase[i];
-    }
-    ++w;
-  }
-  if (w != n) p.resize(w);
-}
 
 // The parent's configuration without what a restart of the same run may change (its end, outputs,
 // checkpoints, threads and diagnostics): equal for every file of one parent run.
@@ -244,10 +226,9 @@ Particles Replay::ghosts(std::size_t k) {
   return g;
 }
 
-std::size_t Replay::insert_inflow(std::size_t k, Particles& p, std::uint64_t& next_id,
-                                  FlowTotals& totals) {
+Particles Replay::inflow(std::size_t k, std::uint64_t& next_id, FlowTotals& totals) {
   const auto& s = step(k);
-  if (s.inflow.size() == 0) return 0;
+  if (s.inflow.size() == 0) return {};
   Particles add = split_particles(s.inflow, s.inflow_grad, split_, s.step, true, next_id);
   // Children spread beyond the faces are put back just inside.
   for (std::size_t i = 0; i < add.size(); ++i) {
@@ -260,34 +241,31 @@ std::size_t Replay::insert_inflow(std::size_t k, Particles& p, std::uint64_t& ne
     totals.in_mass += add.mass[i];
   }
   totals.in_n += static_cast<double>(add.size());
-  const std::size_t n0 = p.size();
-  p.resize(n0 + add.size());
-  for (std::size_t i = 0; i < add.size(); ++i) {
-    for (const auto& f : kDoubleFields) (p.*f.member)[n0 + i] = (add.*f.member)[i];
-    p.id[n0 + i] = add.id[i];
-    p.parent_id[n0 + i] = add.parent_id[i];
-    p.type[n0 + i] = add.type[i];
-    p.phase[n0 + i] = add.phase[i];
-  }
+  return add;
+}
+
+std::size_t Replay::insert_inflow(std::size_t k, Particles& p, std::uint64_t& next_id,
+                                  FlowTotals& totals) {
+  const Particles add = inflow(k, next_id, totals);
+  append(p, add);
   return add.size();
 }
 
-std::size_t Replay::remove_outside(Particles& p, FlowTotals& totals, bool at_face) const {
-  const std::size_t n = p.size();
-  keep_if(p, [&](std::size_t i) {
-    if (region_.contains(p.x[i], p.y[i], p.z[i])) return true;
-    // Gas within outflow_margin of its support H outside stays (evolved, among the ghosts):
-    // removed at the face, a particle leaves a hole that nothing refills and the boundary
-    // becomes a sink (docs/multizoom.md).
-    if (!at_face && prm_.outflow_margin > 0 &&
-        p.type[i] == static_cast<std::uint8_t>(Species::Gas) &&
-        region_.distance(p.x[i], p.y[i], p.z[i]) < prm_.outflow_margin * p.hsml[i])
-      return true;
-    totals.out_n += 1;
-    totals.out_mass += p.mass[i];
+bool Replay::leaves(const Particles& p, std::size_t i, FlowTotals& totals, bool at_face) const {
+  if (region_.contains(p.x[i], p.y[i], p.z[i])) return false;
+  // Gas within outflow_margin of its support H outside stays (evolved, among the ghosts):
+  // removed at the face, a particle leaves a hole that nothing refills and the boundary
+  // becomes a sink (docs/multizoom.md).
+  if (!at_face && prm_.outflow_margin > 0 && p.type[i] == static_cast<std::uint8_t>(Species::Gas) &&
+      region_.distance(p.x[i], p.y[i], p.z[i]) < prm_.outflow_margin * p.hsml[i])
     return false;
-  });
-  return n - p.size();
+  totals.out_n += 1;
+  totals.out_mass += p.mass[i];
+  return true;
+}
+
+std::size_t Replay::remove_outside(Particles& p, FlowTotals& totals, bool at_face) const {
+  return keep_if(p, [&](std::size_t i) { return !leaves(p, i, totals, at_face); });
 }
 
 }  // namespace multizoom::zoom

@@ -7,7 +7,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "multizoom/core/counter_random.hpp"
 #include "multizoom/core/error.hpp"
+#include "multizoom/core/fields.hpp"
 #include "multizoom/zoom/region.hpp"
 
 namespace multizoom::zoom {
@@ -24,7 +26,7 @@ using Mat = std::array<std::array<double, 3>, 3>;
 
 // A uniformly distributed rotation (columns are the rotated axes), from a random unit quaternion
 // (Shoemake 1992).
-Mat random_rotation(Random& rng) {
+Mat random_rotation(CounterRandom& rng) {
   const double u1 = rng.uniform(), u2 = rng.uniform(), u3 = rng.uniform();
   const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
   const double w = a * std::sin(2 * std::numbers::pi * u2),
@@ -59,7 +61,7 @@ Particles split_particles(const Particles& in, const std::vector<double>& grad,
   out.resize(in.size() * nc);
   std::vector<std::array<double, 3>> off(nc), dv(nc);
   for (std::size_t i = 0; i < in.size(); ++i) {
-    Random rng(prm.seed, in.id[i] * 0x100000001B3ull + stream);
+    CounterRandom rng(prm.seed, in.id[i] * 0x100000001B3ull + stream);
     const double m = in.mass[i];
     const bool gas = in.type[i] == static_cast<std::uint8_t>(Species::Gas) && in.rho[i] > 0;
     const double rho = gas ? in.rho[i] : prm.dm_density;
@@ -112,7 +114,7 @@ Particles split_particles(const Particles& in, const std::vector<double>& grad,
     }
     for (int a = 0; a < nc; ++a) {
       const std::size_t o = i * nc + a;
-      for (const auto& fld : kDoubleFields) (out.*fld.member)[o] = (in.*fld.member)[i];
+      copy_row(out, o, in, i);
       out.x[o] += off[a][0];
       out.y[o] += off[a][1];
       out.z[o] += off[a][2];
@@ -120,8 +122,6 @@ Particles split_particles(const Particles& in, const std::vector<double>& grad,
       out.vy[o] += dv[a][1];
       out.vz[o] += dv[a][2];
       out.mass[o] = m / nc;
-      out.type[o] = in.type[i];
-      out.phase[o] = in.phase[i];
       out.id[o] = next_id++;
       out.parent_id[o] = in.id[i];
       if (in.type[i] == static_cast<std::uint8_t>(Species::Gas)) {

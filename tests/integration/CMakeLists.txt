@@ -39,6 +39,8 @@ multizoom_integration_test(bad_input)
 multizoom_integration_test(gadget4_read TIMEOUT 900)
 multizoom_integration_test(yt_open)
 multizoom_integration_test(cli)
+# The module seam: uniform_field and constant_heating against their analytic answers (~1 s).
+multizoom_integration_test(modules)
 multizoom_integration_test(hydro_energy)
 multizoom_integration_test(ghost_piston TIMEOUT 900)
 multizoom_integration_test(yt_sph)

@@ -11,9 +11,13 @@ function(multizoom_unit_test name)
 endfunction()
 
 multizoom_unit_test(test_core multizoom_core)
-multizoom_unit_test(test_config multizoom_config multizoom_leapfrog)  # run_schema, parse_run_config
+multizoom_unit_test(test_config multizoom_config multizoom_run)  # run_schema, parse_run_config
+# Schema.ConfigurationPageMatchesTheSchema reads docs/configuration.md and the generated block's
+# definition (apps/multizoom/docs_configuration.hpp, shared with `multizoom docs configuration`).
+target_compile_definitions(test_config PRIVATE MULTIZOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(test_config PRIVATE ${PROJECT_SOURCE_DIR}/apps/multizoom)
 multizoom_unit_test(test_gravity multizoom_gravity)
-multizoom_unit_test(test_leapfrog multizoom_leapfrog multizoom_io)
+multizoom_unit_test(test_run multizoom_run multizoom_io)
 multizoom_unit_test(test_ics multizoom_ics)
 multizoom_unit_test(test_sph_kernel multizoom_sph)
 multizoom_unit_test(test_sph_density multizoom_sph)
@@ -60,3 +64,5 @@ multizoom_unit_test(test_cosmology_growth multizoom_cosmology GSL::gsl)
 multizoom_unit_test(test_cosmology_params multizoom_cosmology)
 multizoom_unit_test(test_zoom multizoom_zoom multizoom_io)
 multizoom_unit_test(test_zoom_sources multizoom_zoom multizoom_io multizoom_gravity)
+# The module seam: field table, counter-based random numbers, module state, registry, active sets.
+multizoom_unit_test(test_module multizoom_run multizoom_io multizoom_none multizoom_sph)

@@ -4,16 +4,20 @@
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "docs_configuration.hpp"  // apps/multizoom: the generated block of the page
 #include "multizoom/config/schema.hpp"
 #include "multizoom/core/error.hpp"
-#include "multizoom/leapfrog/run_config.hpp"
+#include "multizoom/run/run_config.hpp"
 
 namespace mz = multizoom;
 namespace cfg = multizoom::config;
@@ -55,7 +59,7 @@ std::string input_error(const std::function<void()>& f) {
 std::string validate_error(const std::string& yaml,
                            const std::vector<std::string>& overrides = {}) {
   return input_error(
-      [&] { cfg::validate(mz::leapfrog::run_schema(), YAML::Load(yaml), "run.yaml", overrides); });
+      [&] { cfg::validate(mz::run::run_schema(), YAML::Load(yaml), "run.yaml", overrides); });
 }
 
 // Message of validating the minimal configuration with one key changed.
@@ -66,12 +70,11 @@ std::string error_with(const std::string& section, const std::string& key,
     root[key] = YAML::Load(value);
   else
     root[section][key] = YAML::Load(value);
-  return input_error([&] { cfg::validate(mz::leapfrog::run_schema(), root, "run.yaml"); });
+  return input_error([&] { cfg::validate(mz::run::run_schema(), root, "run.yaml"); });
 }
 
 std::string override_error(const std::string& text) {
-  return input_error(
-      [&] { cfg::validate(mz::leapfrog::run_schema(), minimal(), "run.yaml", {text}); });
+  return input_error([&] { cfg::validate(mz::run::run_schema(), minimal(), "run.yaml", {text}); });
 }
 
 #define EXPECT_HAS(msg, part) EXPECT_NE((msg).find(part), std::string::npos) << "message: " << (msg)
@@ -113,7 +116,7 @@ TEST(Closest, SuggestsTyposNotUnrelatedWords) {
 
 TEST(Validate, MinimalConfigurationGetsEveryDefault) {
   const YAML::Node in = minimal();
-  const YAML::Node v = cfg::validate(mz::leapfrog::run_schema(), in, "run.yaml");
+  const YAML::Node v = cfg::validate(mz::run::run_schema(), in, "run.yaml");
   EXPECT_EQ(v["ics"]["file"].as<std::string>(), "ic.hdf5");
   EXPECT_EQ(v["time"]["begin"].as<double>(), 0.0);
   EXPECT_EQ(v["time"]["end"].as<double>(), 1.0);
@@ -143,7 +146,7 @@ TEST(Validate, GivenValuesAreKept) {
   root["box"]["size"] = YAML::Load("[1, 2, 3]");
   root["output"]["times"] = YAML::Load("[0.7, 0.6]");
   root["threads"] = 3;
-  const YAML::Node v = cfg::validate(mz::leapfrog::run_schema(), root, "run.yaml");
+  const YAML::Node v = cfg::validate(mz::run::run_schema(), root, "run.yaml");
   EXPECT_EQ(v["time"]["begin"].as<double>(), 0.5);
   EXPECT_EQ(v["box"]["size"][2].as<double>(), 3.0);
   EXPECT_EQ(v["output"]["times"][0].as<double>(), 0.7);
@@ -153,7 +156,7 @@ TEST(Validate, GivenValuesAreKept) {
 TEST(Validate, EmptyOrNullSectionsAreFine) {
   // "checkpoint:" with nothing under it is a null section: defaults apply.
   const YAML::Node v = cfg::validate(
-      mz::leapfrog::run_schema(), YAML::Load(std::string(kMinimal) + "checkpoint:\n"), "run.yaml");
+      mz::run::run_schema(), YAML::Load(std::string(kMinimal) + "checkpoint:\n"), "run.yaml");
   EXPECT_EQ(v["checkpoint"]["keep"].as<int>(), 2);
 }
 
@@ -257,7 +260,7 @@ TEST(Validate, OutOfRange) {
   YAML::Node root = minimal();
   root["gravity"]["softening"] = 0;
   root["gravity"]["opening_angle"] = 2;
-  EXPECT_NO_THROW(cfg::validate(mz::leapfrog::run_schema(), root, "run.yaml"));
+  EXPECT_NO_THROW(cfg::validate(mz::run::run_schema(), root, "run.yaml"));
 }
 
 TEST(Validate, NonFiniteNumbersAreRejected) {
@@ -311,7 +314,7 @@ TEST(Override, ParseOverride) {
 }
 
 TEST(Override, GoodOverridesAreAppliedAndValidated) {
-  const YAML::Node v = cfg::validate(mz::leapfrog::run_schema(), minimal(), "run.yaml",
+  const YAML::Node v = cfg::validate(mz::run::run_schema(), minimal(), "run.yaml",
                                      {"time.dt=0.5", "output.times=[0.2, 0.4]", "threads=4",
                                       "box.periodic=true", "checkpoint.keep=5"});
   EXPECT_EQ(v["time"]["dt"].as<double>(), 0.5);
@@ -320,7 +323,7 @@ TEST(Override, GoodOverridesAreAppliedAndValidated) {
   EXPECT_TRUE(v["box"]["periodic"].as<bool>());
   EXPECT_EQ(v["checkpoint"]["keep"].as<int>(), 5);
   // Later overrides win; overrides can supply a missing required key.
-  const YAML::Node w = cfg::validate(mz::leapfrog::run_schema(), YAML::Load("ics: {file: a}"),
+  const YAML::Node w = cfg::validate(mz::run::run_schema(), YAML::Load("ics: {file: a}"),
                                      "run.yaml", {"time.end=2", "time.dt=0.1", "time.dt=0.2"});
   EXPECT_EQ(w["time"]["dt"].as<double>(), 0.2);
   EXPECT_EQ(w["time"]["end"].as<double>(), 2.0);
@@ -379,7 +382,7 @@ TEST(Override, UnknownNames) {
 
 TEST(Override, IntoASectionThatIsNotAMapping) {
   const std::string m = input_error([] {
-    cfg::validate(mz::leapfrog::run_schema(), YAML::Load("ics: {file: a}\ntime: 5\n"), "run.yaml",
+    cfg::validate(mz::run::run_schema(), YAML::Load("ics: {file: a}\ntime: 5\n"), "run.yaml",
                   {"time.dt=0.1"});
   });
   EXPECT_HAS(m, "--set 'time.dt=0.1'");
@@ -414,7 +417,7 @@ TEST(Files, LoadFileErrorsNameTheFile) {
 
 TEST(Files, WriteYamlRoundTripsAndLeavesNoTemporary) {
   const fs::path d = temp_dir("write");
-  const YAML::Node v = cfg::validate(mz::leapfrog::run_schema(), minimal(), "run.yaml",
+  const YAML::Node v = cfg::validate(mz::run::run_schema(), minimal(), "run.yaml",
                                      {"output.times=[0.1, 0.30000000000000004]"});
   cfg::write_yaml(v, d / "used.yaml");
   const YAML::Node back = cfg::load_file(d / "used.yaml");
@@ -423,7 +426,7 @@ TEST(Files, WriteYamlRoundTripsAndLeavesNoTemporary) {
   EXPECT_EQ(back["gravity"]["opening_angle"].as<double>(), 0.8);
   EXPECT_FALSE(fs::exists(d / "used.yaml.tmp"));
   // Validating what was written again gives the same tree (defaults are idempotent).
-  const YAML::Node again = cfg::validate(mz::leapfrog::run_schema(), back, "used.yaml");
+  const YAML::Node again = cfg::validate(mz::run::run_schema(), back, "used.yaml");
   EXPECT_EQ(YAML::Dump(again), YAML::Dump(back));
   EXPECT_THROW(cfg::write_yaml(v, d / "no" / "such" / "dir.yaml"), mz::RunError);
   fs::remove_all(d);
@@ -444,7 +447,7 @@ TEST(Schema, AddMergesSectionsOfTheSameName) {
 }
 
 TEST(Schema, DocumentListsEveryKey) {
-  const std::string doc = cfg::document(mz::leapfrog::run_schema());
+  const std::string doc = cfg::document(mz::run::run_schema());
   for (const char* k : {"`ics.file`", "`time.dt`", "`gravity.softening`", "`checkpoint.keep`",
                         "`threads`", "`box.size`"})
     EXPECT_HAS(doc, k);
@@ -452,8 +455,90 @@ TEST(Schema, DocumentListsEveryKey) {
   EXPECT_HAS(doc, "> 0");
 }
 
+TEST(Schema, DocumentFormatsSectionsRangesAndLinks) {
+  using cfg::Kind;
+  cfg::Schema s;
+  s.add({"sec",
+         {cfg::key("a", Kind::Double, "0.5", "|x| < 1, docs/sph.md#ghost-particles", 0.0, 1.0),
+          cfg::key("b", Kind::Int, "1", "at least one", 1.0),
+          cfg::key("c", Kind::Double, std::nullopt, "absent: none", 0.0, 2.0, true),
+          cfg::required_key("d", Kind::String, "see docs/io.md. (not notdocs/io.md, docs/.md)"),
+          cfg::key("e", Kind::String, "\"out\"", "a folder"),
+          cfg::key("f", Kind::Triple, "[0, 0, 0]", "a vector", -INFINITY, 9.0e18),
+          cfg::key("g", Kind::DoubleList, std::nullopt, "numbers", -1.0, INFINITY, true)}});
+  s.add({"", {cfg::key("t", Kind::Bool, "true", "top")}});
+  EXPECT_EQ(
+      cfg::document(s),
+      "### `sec`\n"
+      "\n"
+      "| key | type | default | range | meaning |\n"
+      "|---|---|---|---|---|\n"
+      "| `sec.a` | number | `0.5` | 0 to 1 | \\|x\\| < 1, "
+      "[sph.md](sph.md#ghost-particles) |\n"
+      "| `sec.b` | integer | `1` | >= 1 | at least one |\n"
+      "| `sec.c` | number | (none) | > 0, <= 2 | absent: none |\n"
+      "| `sec.d` | string | required |  | see [io.md](io.md). (not notdocs/io.md, docs/.md) |\n"
+      "| `sec.e` | string | `out` |  | a folder |\n"
+      "| `sec.f` | number or list of 3 | `[0, 0, 0]` | <= 9e18 | a vector |\n"
+      "| `sec.g` | list of numbers | (none) | > -1 | numbers |\n"
+      "\n"
+      "### top-level keys\n"
+      "\n"
+      "| key | type | default | range | meaning |\n"
+      "|---|---|---|---|---|\n"
+      "| `t` | bool | `true` |  | top |\n"
+      "\n");
+}
+
+namespace {
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+}  // namespace
+
+// docs/configuration.md holds, between its two markers, exactly what `multizoom docs
+// configuration` prints now: the page cannot drift from the schema.
+TEST(Schema, ConfigurationPageMatchesTheSchema) {
+  const fs::path page = fs::path(MULTIZOOM_SOURCE_DIR) / "docs" / "configuration.md";
+  std::ifstream in(page);
+  ASSERT_TRUE(in) << page.string() << ": cannot read the page";
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::vector<std::string> lines = split_lines(text.str());
+  std::vector<std::size_t> begin, end;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i] == mz::app::kConfigurationBegin) begin.push_back(i);
+    if (lines[i] == mz::app::kConfigurationEnd) end.push_back(i);
+  }
+  ASSERT_EQ(begin.size(), 1u) << page.string() << " must hold the line '"
+                              << mz::app::kConfigurationBegin << "' once";
+  ASSERT_EQ(end.size(), 1u) << page.string() << " must hold the line '"
+                            << mz::app::kConfigurationEnd << "' once";
+  ASSERT_LT(begin[0], end[0]) << page.string() << ": the END marker comes before the BEGIN one";
+
+  const std::vector<std::string> want = split_lines(mz::app::configuration_reference());
+  const std::vector<std::string> have(lines.begin() + static_cast<std::ptrdiff_t>(begin[0]) + 1,
+                                      lines.begin() + static_cast<std::ptrdiff_t>(end[0]));
+  for (std::size_t i = 0; i < std::max(want.size(), have.size()); ++i) {
+    const std::string page_line = i < have.size() ? "'" + have[i] + "'" : "(the END marker)";
+    const std::string schema_line = i < want.size() ? "'" + want[i] + "'" : "(the END marker)";
+    if (i < want.size() && i < have.size() && want[i] == have[i]) continue;
+    FAIL() << page.string() << ":" << begin[0] + 2 + i
+           << ": the generated block differs from the schema (the page is stale)\n"
+           << "  page:   " << page_line << "\n"
+           << "  schema: " << schema_line << "\n"
+           << "Run scripts/gen-config-docs (after building build/multizoom) to rewrite the block "
+              "from `multizoom docs configuration`.";
+  }
+}
+
 TEST(Schema, AccelSchemaRequiresNothing) {
-  const YAML::Node v = cfg::validate(mz::leapfrog::accel_schema(), YAML::Node(), "accel.yaml");
+  const YAML::Node v = cfg::validate(mz::run::accel_schema(), YAML::Node(), "accel.yaml");
   EXPECT_TRUE(v["gravity"]["enabled"].as<bool>());
   EXPECT_FALSE(v["time"]["dt"]);
 }
@@ -462,9 +547,8 @@ TEST(Schema, AccelSchemaRequiresNothing) {
 // parse_run_config: cross-key checks and derived values
 
 namespace {
-mz::leapfrog::RunConfig parse(const YAML::Node& root,
-                              const std::vector<std::string>& overrides = {}) {
-  return mz::leapfrog::parse_run_config(root, "run.yaml", "/base/dir", overrides);
+mz::run::RunConfig parse(const YAML::Node& root, const std::vector<std::string>& overrides = {}) {
+  return mz::run::parse_run_config(root, "run.yaml", "/base/dir", overrides);
 }
 std::string parse_error(const std::vector<std::string>& overrides, YAML::Node root = minimal()) {
   return input_error([&] { parse(root, overrides); });
@@ -586,14 +670,14 @@ TEST(RunConfig, GravityNeedsSoftening) {
 TEST(RunConfig, LoadRunConfigResolvesAgainstTheFileFolder) {
   const fs::path d = temp_dir("load_run");
   std::ofstream(d / "run.yaml") << kMinimal;
-  const auto c = mz::leapfrog::load_run_config(d / "run.yaml", {"time.dt=0.02"});
+  const auto c = mz::run::load_run_config(d / "run.yaml", {"time.dt=0.02"});
   EXPECT_EQ(c.ics_file, (fs::absolute(d) / "ic.hdf5").lexically_normal());
   EXPECT_EQ(c.out_dir, (fs::absolute(d) / "out").lexically_normal());
   EXPECT_EQ(c.dt, 0.02);
   EXPECT_HAS(c.origin, "run.yaml");
   // Errors name the file.
   std::ofstream(d / "bad.yaml") << kMinimal << "box:\n  periodc: true\n";
-  const std::string m = input_error([&] { mz::leapfrog::load_run_config(d / "bad.yaml", {}); });
+  const std::string m = input_error([&] { mz::run::load_run_config(d / "bad.yaml", {}); });
   EXPECT_HAS(m, (d / "bad.yaml").string());
   EXPECT_HAS(m, "did you mean 'periodic'?");
   fs::remove_all(d);

@@ -80,7 +80,12 @@ YAML::Node validate(const Schema& schema, const YAML::Node& root, const std::str
 /// Writes a YAML tree to a file atomically (temporary name, then rename). Throws RunError.
 void write_yaml(const YAML::Node& node, const std::filesystem::path& file);
 
-/// A Markdown table documenting every key of the schema.
+/// Reference documentation of every key of the schema, as Markdown: per section, in schema order,
+/// a heading "### `section`" ("### top-level keys" for the section named "") and a table of key
+/// (`section.key`), type, default ("required", or "(none)" for an optional key without one),
+/// range ("> 0", ">= 1", "<= 2", "0 to 1", "> 0, <= 2") and meaning (the key's help, where a
+/// mention of docs/PAGE.md[#anchor] becomes a link relative to the docs folder), each table
+/// followed by an empty line. The text depends on the schema only (deterministic).
 std::string document(const Schema& schema);
 
 }  // namespace multizoom::config

@@ -1,6 +1,8 @@
 #pragma once
 /// Structure-of-arrays particle storage. One flat set of arrays holds every species; the `type`
-/// array gives the GADGET particle type of each particle (0 gas, 1 dark matter, 4 stars).
+/// array gives the GADGET particle type of each particle (0 gas, 1 dark matter, 4 stars). Every
+/// array is declared once more in the field table (multizoom/core/fields.hpp), which generic code
+/// iterates over: a new array is a member here and a line there.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -44,22 +46,6 @@ struct Particles {
   /// Count of particles of each GADGET type.
   std::array<std::uint64_t, kNumTypes> count_by_type() const;
 };
-
-/// A double-precision array of Particles with its name: generic code (resize, permute,
-/// checkpoints) iterates over this list so that a new array cannot be forgotten.
-struct DoubleField {
-  const char* name;                        ///< name in checkpoints
-  std::vector<double> Particles::*member;  ///< the array
-};
-
-/// Every double array of Particles.
-inline constexpr DoubleField kDoubleFields[] = {
-    {"x", &Particles::x},     {"y", &Particles::y},       {"z", &Particles::z},
-    {"vx", &Particles::vx},   {"vy", &Particles::vy},     {"vz", &Particles::vz},
-    {"ax", &Particles::ax},   {"ay", &Particles::ay},     {"az", &Particles::az},
-    {"pot", &Particles::pot}, {"mass", &Particles::mass}, {"u", &Particles::u},
-    {"rho", &Particles::rho}, {"hsml", &Particles::hsml}, {"hax", &Particles::hax},
-    {"hay", &Particles::hay}, {"haz", &Particles::haz},   {"dudt", &Particles::dudt}};
 
 /// Totals of a particle set: energies use the potential stored in the particles.
 struct Diagnostics {

@@ -8,6 +8,8 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "multizoom/config/schema.hpp"
 #include "multizoom/core/particles.hpp"
@@ -89,6 +91,10 @@ class Solver {
 /// Self-gravity of a particle set: fills p.ax, p.ay, p.az, p.pot with `solver`. When
 /// `previous_valid`, the accelerations on entry are those of the previous step.
 void compute_self_gravity(const Solver& solver, Particles& p, bool previous_valid = false);
+
+/// The section's parameters as snapshot /Parameters strings (SofteningKernel, GravitySolver).
+std::vector<std::pair<std::string, std::string>> header_strings(const Params& p,
+                                                                const Solver& solver);
 
 /// Sets accelerations and potentials to zero (gravity disabled).
 void clear_gravity(Particles& p);

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "multizoom/core/module_state.hpp"
 #include "multizoom/core/particles.hpp"
 
 namespace multizoom::io {
@@ -22,9 +23,13 @@ struct RunState {
   double step_limit =
       INFINITY;             ///< adaptive step limit from the last force computation (inf: none)
   std::string config_yaml;  ///< the configuration used, as YAML text
-  /// Named counters of components that keep state across steps (e.g. the zoom replay's next
-  /// particle ID and inflow totals), restored as they were.
+  /// Named counters of the driver that keep state across steps (energy budgets), restored as
+  /// they were.
   std::vector<std::pair<std::string, double>> counters;
+  std::uint64_t next_id = 0;  ///< the run's ID allocator (State/NextID)
+  /// Each module's typed state (/Modules/<name>). Checkpoints of versions before the module seam
+  /// kept the zoom's as counters zoom_*: read into module "zoom" (and next_id).
+  std::vector<ModuleState> modules;
 };
 
 /// Writes a checkpoint file (FILE.tmp, then rename): the state, the particles (/Particles) and the

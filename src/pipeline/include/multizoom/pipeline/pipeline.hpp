@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "multizoom/leapfrog/run_config.hpp"
+#include "multizoom/run/run_config.hpp"
 
 namespace multizoom::pipeline {
 
@@ -55,8 +55,7 @@ Pipeline load_pipeline(const std::filesystem::path& file);
 /// The run configuration of level k (0-based) as the pipeline generates it, from the configuration
 /// of level k - 1 (`parent`, null for the first) and whether a level follows (it then records).
 /// Throws InputError naming the level's file and key.
-leapfrog::RunConfig level_config(const Pipeline& pl, std::size_t k,
-                                 const leapfrog::RunConfig* parent);
+run::RunConfig level_config(const Pipeline& pl, std::size_t k, const run::RunConfig* parent);
 
 /// The default of softening_ratio and dt_ratio: the paper halves both at each level.
 inline constexpr double kDefaultRatio = 0.5;

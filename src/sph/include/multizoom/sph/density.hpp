@@ -14,6 +14,15 @@
 
 namespace multizoom::sph {
 
+/// A view of the velocities and internal energies SPH reads for the particles of a set, indexed
+/// as the set (the run passes its half-step prediction; null pointers: the set's own arrays).
+struct Kinematics {
+  const double* vx = nullptr;  ///< velocity x
+  const double* vy = nullptr;  ///< velocity y
+  const double* vz = nullptr;  ///< velocity z
+  const double* u = nullptr;   ///< internal energy per unit mass
+};
+
 /// Parameters of the density loop.
 struct DensityParams {
   KernelType kernel = KernelType::CubicSpline;  ///< smoothing kernel

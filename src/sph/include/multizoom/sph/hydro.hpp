@@ -4,7 +4,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <memory>
+#include <span>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "multizoom/config/schema.hpp"
 #include "multizoom/core/scratch.hpp"
@@ -25,6 +28,14 @@ config::Section hydro_schema();
 
 /// Reads a validated `hydro` section. Throws InputError naming the key on a bad kernel name.
 HydroParams parse_hydro(const YAML::Node& section, const std::string& origin);
+
+/// The section's parameters as snapshot /Parameters numbers (GADGET's names: Gamma, DesNumNgb,
+/// ArtViscAlpha, ArtViscBeta).
+std::vector<std::pair<std::string, double>> header_numbers(const HydroParams& h);
+
+/// The section's parameters as snapshot /Parameters strings (SPHKernel and the smoothing-length
+/// convention).
+std::vector<std::pair<std::string, std::string>> header_strings(const HydroParams& h);
 
 /// What one hydrodynamic evaluation measured.
 struct HydroStats {
@@ -54,6 +65,14 @@ struct HydroWorkspace {
 /// with `ghosts` (not evolved, state imposed) taking part in the neighbour sums.
 HydroStats hydro_step(Particles& p, const Particles& ghosts, const Periodicity& per,
                       const HydroParams& prm, HydroWorkspace& ws);
+
+/// The same on an active set: `members` (indices into p, increasing; gas particles) are the SPH
+/// particles, both neighbours and targets; the others of p keep zero hydro accelerations. Their
+/// velocities and energies are read through `kin` (empty: p's own arrays; the run passes its
+/// predicted ones). `h_over_vsig` (size p.size(), or empty) receives H_i / v_sig,i of each member.
+HydroStats hydro_step(Particles& p, std::span<const std::size_t> members, const Particles& ghosts,
+                      const Periodicity& per, const HydroParams& prm, HydroWorkspace& ws,
+                      const Kinematics& kin, std::span<double> h_over_vsig = {});
 
 /// The same without ghosts.
 HydroStats hydro_step(Particles& p, const Periodicity& per, const HydroParams& prm);

@@ -39,21 +39,4 @@ void interpolate_add(const float* field, int n, const Region& r, double x, doubl
 void interpolate_cubic_add(const float* field, int n, const Region& r, double x, double y, double z,
                            double w, double out[3]);
 
-/// A counter-based random generator (SplitMix64): the same (seed, stream) gives the same numbers
-/// on every platform and thread count.
-class Random {
- public:
-  /// Starts the stream `stream` of `seed`.
-  Random(std::uint64_t seed, std::uint64_t stream);
-  /// Next 64 random bits.
-  std::uint64_t bits();
-  /// Uniform in [0, 1).
-  double uniform() { return static_cast<double>(bits() >> 11) * 0x1.0p-53; }
-  /// Standard normal (Box-Muller).
-  double normal();
-
- private:
-  std::uint64_t s_;
-};
-
 }  // namespace multizoom::zoom
