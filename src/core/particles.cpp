@@ -14,8 +14,9 @@ void Particles::resize(std::size_t n) {
 
 void Particles::push_back(std::uint8_t t, std::uint64_t ident, double m, std::array<double, 3> pos,
                           std::array<double, 3> vel) {
-  const std::size_t i = size();
-  resize(i + 1);
+  // Every array grows by one (zero), then the given fields are set.
+  for_each_field(*this, [](auto& v, const Field&) { v.push_back(0); });
+  const std::size_t i = size() - 1;
   x[i] = pos[0];
   y[i] = pos[1];
   z[i] = pos[2];

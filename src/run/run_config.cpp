@@ -106,7 +106,7 @@ config::Schema run_schema() {
             "written)",
             1.0)}});
   s.add(gravity::schema());
-  s.add(sph::hydro_schema());
+  s.add(sph::schema());
   s.add(cosmology::schema());
   // The registered modules' sections (src/run/modules.def: the zoom's record and replay, ...).
   for (const auto& sec : module_schema().sections) s.add(sec);
@@ -290,7 +290,7 @@ RunConfig parse_run_config(const YAML::Node& root, const std::string& origin,
   c.timeline_every = used["output"]["timeline_every"].as<std::int64_t>();
 
   c.gravity = gravity::parse(used["gravity"], c.units.G, origin);
-  c.hydro = sph::parse_hydro(used["hydro"], origin);
+  c.hydro = sph::parse(used["hydro"], origin);
   c.checkpoint_every = used["checkpoint"]["every_steps"].as<std::int64_t>();
   c.checkpoint_seconds = used["checkpoint"]["every_seconds"].as<double>();
   c.checkpoint_keep = used["checkpoint"]["keep"].as<std::int64_t>();

@@ -11,7 +11,7 @@ namespace multizoom::sph {
 
 using config::key;
 
-config::Section hydro_schema() {
+config::Section schema() {
   using config::Kind;
   return {
       "hydro",
@@ -40,7 +40,7 @@ config::Section hydro_schema() {
            "counted in the timeline column E_clamp); docs/sph.md")}};
 }
 
-HydroParams parse_hydro(const YAML::Node& s, const std::string& origin) {
+HydroParams parse(const YAML::Node& s, const std::string& origin) {
   HydroParams h;
   h.enabled = s["enabled"].as<bool>();
   KernelType k{};

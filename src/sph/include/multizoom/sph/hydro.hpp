@@ -24,10 +24,10 @@ struct HydroParams {
 };
 
 /// The `hydro` section of the configuration schema.
-config::Section hydro_schema();
+config::Section schema();
 
 /// Reads a validated `hydro` section. Throws InputError naming the key on a bad kernel name.
-HydroParams parse_hydro(const YAML::Node& section, const std::string& origin);
+HydroParams parse(const YAML::Node& section, const std::string& origin);
 
 /// The section's parameters as snapshot /Parameters numbers (GADGET's names: Gamma, DesNumNgb,
 /// ArtViscAlpha, ArtViscBeta).
