@@ -466,7 +466,7 @@ std::string doc_default(const Key& k) {
     if (n.IsScalar()) text = n.Scalar();
   } catch (const YAML::Exception&) {
   }
-  return "`" + doc_cell(text) + "`";
+  return fmt::format("`{}`", doc_cell(text));
 }
 
 bool is_page_char(char c) {

@@ -79,7 +79,7 @@ class Driver {
   void checkpoint();
   io::WriteInfo write_info(double time) const;
   RunError named_failure(const RunError& e) const;
-  void check_finite() const;
+  void check_finite();
 
   const RunConfig& c_;
   const double wall0_;

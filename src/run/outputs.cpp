@@ -12,8 +12,8 @@
 
 namespace multizoom::run {
 
-void Driver::check_finite() const {
-  ScopedPhase t(const_cast<PhaseTimers&>(timers_), "checks");
+void Driver::check_finite() {
+  ScopedPhase t(timers_, "checks");
   run::check_finite(p_, hydro_, state_.step, state_.time, last_ckpt_);
 }
 

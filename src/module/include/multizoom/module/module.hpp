@@ -51,7 +51,8 @@ class World {
   /// Particle i becomes of type t (gas turning into a star); fields the new type does not carry
   /// are zeroed.
   void change_type(std::size_t i, std::uint8_t t);
-  /// Counts every add, remove and type change (the driver re-sorts and rebuilds on a change).
+  /// Counts every add, remove and type change (for a driver that re-sorts or rebuilds on a
+  /// change: today the trees are rebuilt every step anyway).
   std::uint64_t changes() const { return changes_; }
   /// Neighbour searches over particle sets, built at most once per set and step.
   Neighbours& neighbours() { return neighbours_; }
