@@ -108,21 +108,31 @@ void read_sets(hid_t file, const char* group, const std::string& name,
   // the kInLeanRecord fields: the others read as zero.
   Particles all;
   all.resize(n);
+  // A dataset of several columns (Coordinates: x, y, z) is read once, at its first column.
+  std::string cached;
+  std::vector<double> cached_raw;
   for_each_field(all, [&](auto& v, const Field& f) {
     if (!(f.use & kInRecord) || (lean && !(f.use & kInLeanRecord))) return;
     const std::size_t c = static_cast<std::size_t>(f.components);
     using T = std::decay_t<decltype(v[0])>;
-    std::vector<T> raw;
-    if constexpr (std::is_same_v<T, double>)
-      raw = vec(f.dataset, c);
-    else if constexpr (std::is_same_v<T, std::uint64_t>)
-      raw = h5::read_u64(g.get(), f.dataset, what);
-    else
-      raw = h5::read_u8(g.get(), f.dataset, what);
-    if (raw.size() != n * c)
+    std::vector<T> local;
+    const std::vector<T>* raw = &local;
+    if constexpr (std::is_same_v<T, double>) {
+      if (cached != f.dataset) {
+        cached_raw = vec(f.dataset, c);
+        cached = f.dataset;
+      }
+      raw = &cached_raw;
+    } else if constexpr (std::is_same_v<T, std::uint64_t>) {
+      local = h5::read_u64(g.get(), f.dataset, what);
+    } else {
+      local = h5::read_u8(g.get(), f.dataset, what);
+    }
+    if (raw->size() != n * c)
       throw InputError(
-          fmt::format("{}/{}: {} values, expected {}", what, f.dataset, raw.size(), n * c));
-    for (std::size_t i = 0; i < n; ++i) v[i] = raw[c * i + static_cast<std::size_t>(f.component)];
+          fmt::format("{}/{}: {} values, expected {}", what, f.dataset, raw->size(), n * c));
+    for (std::size_t i = 0; i < n; ++i)
+      v[i] = (*raw)[c * i + static_cast<std::size_t>(f.component)];
   });
   const auto gr = grad ? vec("Gradients", 6) : std::vector<double>{};
   for (std::size_t i = 0; i < n; ++i)

@@ -96,8 +96,10 @@ void write_modules(hid_t file, const std::vector<ModuleState>& modules) {
     h5::Handle g = h5::create_group(root.get(), m.module);
     std::string entries;
     for (const auto& [k, v] : m.entries) {
-      if (k.find_first_of(",:") != std::string::npos)
-        throw RunError(fmt::format("module {}: state key '{}' contains ',' or ':'", m.module, k));
+      if (k.find_first_of(",:") != std::string::npos || k == "Entries")
+        throw RunError(fmt::format(
+            "module {}: state key '{}' contains ',' or ':' or is the reserved 'Entries'", m.module,
+            k));
       entries += (entries.empty() ? "" : ",") + k;
       if (const auto* u = std::get_if<std::uint64_t>(&v)) {
         entries += ":u64";
@@ -118,16 +120,24 @@ std::vector<ModuleState> read_modules(hid_t file, const std::string& name) {
   std::vector<ModuleState> out;
   h5::Handle root = h5::open_group(file, "Modules");
   std::vector<std::string> groups;
-  H5Literate(
+  const herr_t listed = H5Literate(
       root.get(), H5_INDEX_NAME, H5_ITER_INC, nullptr,
       [](hid_t, const char* n, const H5L_info_t*, void* data) -> herr_t {
         static_cast<std::vector<std::string>*>(data)->push_back(n);
         return 0;
       },
       &groups);
+  if (listed < 0)
+    throw InputError(fmt::format("{}: /Modules: cannot list the modules' groups", name));
   for (const std::string& gname : groups) {
-    h5::Handle g = h5::open_group(root.get(), gname);
     const std::string what = fmt::format("{}: /Modules/{}", name, gname);
+    if (H5Oexists_by_name(root.get(), gname.c_str(), H5P_DEFAULT) <= 0)
+      throw InputError(fmt::format("{}: not a group", what));
+    H5O_info_t info;
+    if (H5Oget_info_by_name2(root.get(), gname.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT) < 0 ||
+        info.type != H5O_TYPE_GROUP)
+      throw InputError(fmt::format("{}: not a group", what));
+    h5::Handle g = h5::open_group(root.get(), gname);
     ModuleState m;
     m.module = gname;
     const std::string entries = h5::read_attr_string(g.get(), "Entries", what);

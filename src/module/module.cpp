@@ -19,7 +19,7 @@ double Frame::a_of(double t) const {
 std::size_t World::add(const Particles& add) {
   if (add.size() == 0) return 0;
   append(p_, add);
-  ++changes_;
+  changed();
   return add.size();
 }
 
@@ -28,7 +28,7 @@ void World::change_type(std::size_t i, std::uint8_t t) {
   for_each_field(p_, [&](auto& v, const Field& f) {
     if (!(f.types & type_bit(t))) v[i] = 0;
   });
-  ++changes_;
+  changed();
 }
 
 }  // namespace multizoom::module

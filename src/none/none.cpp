@@ -22,14 +22,26 @@ class NoneModule final : public module::Module {
   void select_sph(const Particles& /*p*/, std::vector<std::size_t>& /*members*/) const override {}
   // External accelerations: tg.ax[i] += ... for i < tg.n.
   void add_forces(double /*t*/, const module::Targets& /*tg*/) override {}
-  // Per-particle step limits: dt_max[i] = std::min(dt_max[i], ...); also return true from
-  // limits_steps().
+  // True when limit_steps() limits the step (the run then takes adaptive steps).
+  bool limits_steps() const override { return false; }
+  // Per-particle step limits: dt_max[i] = std::min(dt_max[i], ...).
   void limit_steps(const Particles& /*p*/, std::span<double> /*dt_max*/) override {}
   // Source terms over [iv.t0, iv.t1]: cooling, heating, star formation (w.change_type),
   // feedback (w.neighbours().get("gas", ...)), random numbers from CounterRandom::keyed.
   void sources(module::World& /*w*/, const module::Interval& /*iv*/) override {}
   // After a complete step: records, inflow (w.add with IDs from w.ids()).
   void after_step(module::World& /*w*/, const module::Interval& /*iv*/) override {}
+  // A fresh run's first forces are computed (and the particles in Morton order): a first record.
+  void after_initial_forces(module::World& /*w*/, double /*t*/) override {}
+  // Before snapshot `index` at time t: groups on the fly, derived fields.
+  void at_output(const module::World& /*w*/, std::size_t /*index*/, double /*t*/) override {}
+  // Timeline columns (cumulative energies, masses) and their values, in the same order.
+  std::vector<std::string> columns() const override { return {}; }
+  void column_values(const Particles& /*p*/, std::vector<double>& /*out*/) const override {}
+  // The net energy added (the energy check watches E_total minus the sum over modules).
+  double energy_added(const Particles& /*p*/) const override { return 0.0; }
+  // False when mass or energy crosses the boundary uncounted (the energy check is then off).
+  bool closed() const override { return true; }
   // Header parameters of snapshots.
   void parameters(module::Parameters& /*out*/) const override {}
   // Checkpoint state: s.set("key", value).

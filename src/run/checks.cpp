@@ -73,7 +73,7 @@ double adaptive_stop(const TimeGrid& grid, double t, double limit, const RunConf
   if (!(h >= c.dt_min) || !(h > 0))
     throw RunError(
         fmt::format("time {}: the adaptive step {} fell below time.dt_min = {} (the "
-                    "smallest H / v_sig times time.courant)",
+                    "smallest per-particle limit: time.courant times H / v_sig, or a module's)",
                     t, h, c.dt_min));
   double target = grid.end;
   const std::size_t i = grid.next_output(t);

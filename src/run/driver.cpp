@@ -137,14 +137,25 @@ void Driver::start_modules() {
       s.module = m->name();
       for (const auto& saved : state_.modules)
         if (saved.module == s.module) s = saved;
-      m->resume(*world_, s);
+      try {
+        m->resume(*world_, s);
+      } catch (const InputError& e) {
+        throw InputError(fmt::format("{}: {}", last_ckpt_.string(), e.what()));
+      }
     } else {
       m->start(*world_, state_.time);
     }
+    if (m->limits_steps() && (bg_ || c_.replay.enabled))
+      throw InputError(fmt::format(
+          "{}: {}: a module that limits the step needs adaptive steps, which are not available "
+          "in comoving runs or with replay yet",
+          c_.origin, m->name()));
     adaptive_ = adaptive_ || m->limits_steps();
     for (auto& col : m->columns()) columns_.push_back(col);
   }
-  if (!restarted_) ids_.reserve_above(p_);
+  // New IDs above every ID present (after a restart too: a checkpoint of a version before the
+  // allocator holds no next ID).
+  ids_.reserve_above(p_);
   adaptive_ = adaptive_ || c_.courant > 0;
   // Energy conservation is checked in runs without energy sources other than the modules'
   // budgets (no comoving integration, ghosts, or a module open to the outside: the replay).

@@ -268,6 +268,12 @@ RunConfig parse_run_config(const YAML::Node& root, const std::string& origin,
   RunConfig c;
   c.origin = origin;
   YAML::Node used = config::validate(run_schema(), root, origin, overrides);
+  // Modules' sections the configuration does not give are not recorded (registry.hpp).
+  for (const std::string& name : quiet_sections()) {
+    bool given = root.IsMap() && root[name];
+    for (const std::string& o : overrides) given = given || o.starts_with(name + ".");
+    if (!given) used.remove(name);
+  }
 
   c.ics_file = resolve(base_dir, used["ics"]["file"].as<std::string>());
   used["ics"]["file"] = c.ics_file.string();

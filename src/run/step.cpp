@@ -189,7 +189,7 @@ void Driver::hydro_forces(const Prediction& pred) {
   sph::HydroParams hp = c_.hydro;
   if (bg_) hp.forces.comoving = sph::comoving_factors(pred.a, bg_->hubble(pred.a), hp.forces.gamma);
   std::span<double> hov;
-  if (adaptive_) {
+  if (adaptive_ && c_.courant > 0) {
     h_over_vsig_.assign(np, INFINITY);
     hov = h_over_vsig_;
   }
@@ -203,15 +203,14 @@ void Driver::hydro_forces(const Prediction& pred) {
 void Driver::reduce_step_limits() {
   const std::size_t np = p_.size();
   dt_max_.assign(np, INFINITY);
-  if (hydro_)
+  if (hydro_ && c_.courant > 0)
     for (std::size_t i : sph_members_) dt_max_[i] = c_.courant * h_over_vsig_[i];
   for (const auto& m : modules_) m->limit_steps(p_, dt_max_);
   double lim = INFINITY;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(np);
 #pragma omp parallel for schedule(static) reduction(min : lim) if (n > kParallelThreshold)
   for (std::ptrdiff_t i = 0; i < n; ++i) lim = std::min(lim, dt_max_[i]);
-  lim = frame_.comm.min(lim);
-  if (hydro_ || lim < INFINITY) step_limit_ = lim;
+  step_limit_ = frame_.comm.min(lim);
 }
 
 }  // namespace multizoom::run

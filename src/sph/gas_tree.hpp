@@ -69,10 +69,11 @@ struct GasTree {
     }
     n_ghost = ghosts.size();
     const std::size_t n = gas.size() + n_ghost;
-    // Members' coordinates: p's own arrays when every particle is gas and there are no ghosts,
-    // else copies (filled in parallel).
+    // Members' coordinates: p's own arrays when every particle is a member and there are no
+    // ghosts, else copies (filled in parallel). (n == np alone is not enough: as many ghosts as
+    // non-members also give n == np.)
     const double *x = p.x.data(), *y = p.y.data(), *z = p.z.data(), *m = p.mass.data();
-    if (n != np) {
+    if (!(n_ghost == 0 && gas.size() == np)) {
       for (auto* v : {&cx_, &cy_, &cz_, &cm_}) v->resize(n);
       const std::ptrdiff_t sn = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static) if (sn > kParallelThreshold)

@@ -20,9 +20,14 @@ class UniformField final : public module::Module {
  public:
   explicit UniformField(const Params& prm) : g_(prm.acceleration) {}
   std::string name() const override { return "uniform_field"; }
-  void start(module::World& w, double /*t*/) override { w0_ = work_potential(w.particles(), g_); }
-  void resume(module::World& /*w*/, const module::State& s) override {
-    w0_ = s.get_double("initial_work_potential", 0.0);
+  // The reference of the work: after the Morton sort of a fresh run (the sum's order is that of
+  // every later row, so W(0) = 0 exactly); a restart without saved state (the module switched on
+  // at the restart) measures the work from there.
+  void after_initial_forces(module::World& w, double /*t*/) override {
+    w0_ = work_potential(w.particles(), g_);
+  }
+  void resume(module::World& w, const module::State& s) override {
+    w0_ = s.get_double("initial_work_potential", work_potential(w.particles(), g_));
   }
   // a_i += g for every target (accumulated after gravity).
   void add_forces(double /*t*/, const module::Targets& tg) override {

@@ -331,3 +331,27 @@ TEST(Neighbours, MatchesBruteForceAndIsBuiltOncePerStep) {
   w.neighbours().get("gas", p, gas);
   EXPECT_EQ(built, 2);
 }
+
+// As many ghosts as non-members (n_members + n_ghosts == n): the tree must still be built over
+// the members and the ghosts, not over the set's first rows (a bug of the shortcut that used the
+// set's own arrays whenever the counts matched).
+TEST(ActiveSets, GhostsAsManyAsNonMembers) {
+  mz::Periodicity per;
+  per.box = {1, 1, 1};
+  mz::Particles p = sphtest::gas_cloud(600, per, 5);
+  std::vector<std::size_t> members;
+  std::vector<std::size_t> others;
+  for (std::size_t i = 0; i < p.size(); ++i) (i % 3 != 1 ? members : others).push_back(i);
+  mz::Particles ghosts = sphtest::gas_cloud(others.size(), per, 6);
+  for (auto& id : ghosts.id) id += 100000;
+  mz::sph::HydroParams prm;
+  mz::sph::HydroWorkspace ws, ws2;
+  mz::Particles full = p;
+  mz::sph::hydro_step(full, members, ghosts, per, prm, ws, {});
+  mz::Particles sub = mz::select(p, members);
+  mz::sph::hydro_step(sub, ghosts, per, prm, ws2);
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    ASSERT_EQ(full.rho[members[k]], sub.rho[k]) << k;
+    ASSERT_EQ(full.hax[members[k]], sub.hax[k]) << k;
+  }
+}

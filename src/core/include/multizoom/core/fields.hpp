@@ -23,7 +23,8 @@ enum FieldUse : std::uint8_t {
   kInLeanRecord = 8,    ///< also the lean record sets (the near sources: gravity and splitting)
   kGravityOutput = 16,  ///< in snapshots only when the run writes gravity (WriteInfo::with_gravity)
   kIfNonZero = 32,      ///< in snapshots only when some particle of the type has a non-zero value
-  kRequired = 64,       ///< checkpoints and records must hold it (else: absent reads as zero)
+  kRequired = 64,       ///< checkpoints must hold it (else absent reads as zero); records hold
+                        ///< every kInRecord field
 };
 
 /// Particle-type masks of Field::types.
@@ -48,8 +49,10 @@ struct Field {
   int components;       ///< columns of `dataset`
   std::uint8_t types;   ///< particle types that carry it (others: zero, not written)
   std::uint8_t use;     ///< FieldUse flags
-  double lo = -std::numeric_limits<double>::infinity();  ///< smallest valid value in a file
-  double hi = std::numeric_limits<double>::infinity();   ///< largest valid value in a file
+  /// Smallest valid value in a snapshot, IC or checkpoint (records check only type and mass).
+  double lo = -std::numeric_limits<double>::infinity();
+  /// Largest valid value (as for lo).
+  double hi = std::numeric_limits<double>::infinity();
 };
 
 /// Every field of Particles (checkpoint order; snapshot datasets are written in this order too).
@@ -123,8 +126,9 @@ Particles select(const Particles& src, std::span<const std::size_t> idx);
 /// Appends every particle of src to dst.
 void append(Particles& dst, const Particles& src);
 
-/// Keeps the particles i for which keep(i) holds (asked in increasing i, before any is moved),
-/// in order; returns the number removed.
+/// Keeps the particles i for which keep(i) holds, in order; returns the number removed. keep(i)
+/// is asked in increasing i while row i still holds particle i (rows below i may already hold
+/// kept particles moved down): it must read row i only.
 template <class Keep>
 std::size_t keep_if(Particles& p, Keep&& keep) {
   std::size_t w = 0;

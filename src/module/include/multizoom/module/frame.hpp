@@ -1,8 +1,8 @@
 #pragma once
 /// What a module may know of its run: the read-only frame (box, units, times, cosmology, the SPH
 /// and gravity settings other modules depend on) and the services it may call (the gravity solver,
-/// neighbour searches, reductions over ranks). Modules never see the run's configuration: each
-/// gets its own validated section and this frame.
+/// neighbour searches, reductions over ranks). Modules never see RunConfig: each reads its own
+/// sections of the validated tree and gets this frame.
 #include <array>
 #include <cstdint>
 #include <filesystem>

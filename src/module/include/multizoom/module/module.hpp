@@ -45,7 +45,7 @@ class World {
   template <class Drop>
   std::size_t remove_if(Drop&& drop) {
     const std::size_t n = keep_if(p_, [&](std::size_t i) { return !drop(i); });
-    if (n) ++changes_;
+    if (n) changed();
     return n;
   }
   /// Particle i becomes of type t (gas turning into a star); fields the new type does not carry
@@ -54,7 +54,8 @@ class World {
   /// Counts every add, remove and type change (for a driver that re-sorts or rebuilds on a
   /// change: today the trees are rebuilt every step anyway).
   std::uint64_t changes() const { return changes_; }
-  /// Neighbour searches over particle sets, built at most once per set and step.
+  /// Neighbour searches over particle sets, built at most once per set and step (and again after
+  /// any add, remove or type change). A set's name stands for one selection rule.
   Neighbours& neighbours() { return neighbours_; }
   /// Steps completed and the current time (set by the driver).
   std::uint64_t step() const { return step_; }
@@ -72,6 +73,11 @@ class World {
   Particles& ghosts_;
   IdAllocator& ids_;
   const Frame& frame_;
+  // Counts a change of the set; neighbour indices over the old rows expire.
+  void changed() {
+    ++changes_;
+    neighbours_.clear();
+  }
   Neighbours neighbours_;
   std::uint64_t changes_ = 0;
   std::uint64_t step_ = 0;
