@@ -21,7 +21,11 @@ void Driver::check_finite() {
 // energies those of the comoving variables (p as velocities).
 void Driver::record(double dt_used) {
   ScopedPhase t(timers_, "diagnostics");
-  const Diagnostics d = diagnostics(p_);
+  // Totals over every rank (the Communicator: the identity in a single-process run).
+  Diagnostics d = diagnostics(p_);
+  for (double* v : {&d.e_kin, &d.e_pot, &d.e_therm, &d.momentum[0], &d.momentum[1], &d.momentum[2],
+                    &d.abs_momentum})
+    *v = frame_.comm.sum(*v);
   const double e = d.e_total();
   if (!std::isfinite(e))
     throw RunError(fmt::format(

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -23,14 +24,18 @@ constexpr const char* kHeader =
 Timeline::Timeline(const std::filesystem::path& file, long long restart_step,
                    const std::vector<std::string>& extra)
     : file_(file), extra_(extra.size()) {
+  std::string header = kHeader;
+  header.pop_back();  // the newline
+  for (const auto& name : extra) header += "," + name;
   std::vector<std::string> kept;
   if (restart_step >= 0) {
     std::ifstream in(file);
-    std::string line;
+    std::string line, old_header;
     bool first = true;
     while (std::getline(in, line)) {
       if (first) {
         first = false;
+        old_header = line;
         continue;  // header
       }
       if (line.empty()) continue;
@@ -39,15 +44,34 @@ Timeline::Timeline(const std::filesystem::path& file, long long restart_step,
       if (end == line.c_str() || *end != ',') continue;  // not a data row: dropped
       if (step <= restart_step) kept.push_back(line);
     }
+    // A restart with other modules (other columns): the kept rows' fields are moved under the new
+    // header by column name, empty where a column is new.
+    if (!old_header.empty() && old_header != header) {
+      const auto split = [](const std::string& text) {
+        std::vector<std::string> f;
+        std::stringstream ss(text);
+        std::string x;
+        while (std::getline(ss, x, ',')) f.push_back(x);
+        return f;
+      };
+      const auto from = split(old_header), to = split(header);
+      for (auto& row : kept) {
+        const auto v = split(row);
+        std::string out;
+        for (std::size_t j = 0; j < to.size(); ++j) {
+          const auto it = std::find(from.begin(), from.end(), to[j]);
+          const std::size_t k = static_cast<std::size_t>(it - from.begin());
+          out += (j ? "," : "") + (it != from.end() && k < v.size() ? v[k] : std::string());
+        }
+        row = out;
+      }
+    }
   }
   // Header and kept rows go to a temporary file renamed over the old one, so a crash here never
   // loses the history; the run then appends.
   const std::string tmp = file.string() + ".tmp";
   std::FILE* t = std::fopen(tmp.c_str(), "w");
   if (!t) throw RunError(fmt::format("{}: cannot write", tmp));
-  std::string header = kHeader;
-  header.pop_back();  // the newline
-  for (const auto& name : extra) header += "," + name;
   std::fprintf(t, "%s\n", header.c_str());
   for (const auto& l : kept) std::fprintf(t, "%s\n", l.c_str());
   if (std::ferror(t) | std::fclose(t)) {

@@ -9,7 +9,9 @@ A. uniform_field: 64 dark-matter particles, self-gravity off, a uniform field g 
    1e-14; a missing half kick errs by h g / 2 = 2.5e-3). The energy budget: E_kin(t) - E_kin(0) =
    sum m g . (x - x0) = W_uniform_field exactly for this motion, so E_total - W_uniform_field is
    constant to 1e-12 (relative to E_kin(1) of order 0.1). A run stopped at t = 0.5 and restarted
-   (the module's state in /Modules/uniform_field) ends bit for bit on the unbroken run.
+   (the module's state in /Modules/uniform_field) ends bit for bit on the unbroken run; a restart
+   that switches constant_heating on carries the earlier timeline rows over under the new header
+   (its E_heating column empty there, filled after).
 B. constant_heating: 27 gas particles, hydro and gravity off, du/dt = 2.5: u(t) = u0 + 2.5 t
    (tolerance 1e-12: 100 additions of 0.025 to u ~ 1 to 3), E_heating = sum m 2.5 t to 1e-12
    relative, and E_therm - E_heating constant to 1e-12 relative.
@@ -112,6 +114,22 @@ def uniform_field(exe, d):
             "restarted W_uniform_field differs")
     with h5py.File(sorted(os.scandir(f"{d}/half/checkpoints"), key=lambda e: e.name)[-1].path) as f:
         c.check("Modules/uniform_field" in f, "checkpoint lacks /Modules/uniform_field")
+    # A restart that switches a module on: timeline.csv gains its column, the rows kept from
+    # before the restart keep their values under the new header and leave the new column empty.
+    cfg3 = c.write_config(f"{d}/third.yaml", half | {"output": {"dir": "third", "times": [0.5, 1.0]}})
+    c.run_ok([exe, "run", cfg3, "--threads", "2"])
+    c.run_ok([exe, "run", cfg3, "--threads", "2", "--restart", f"{d}/third", "--set",
+              "time.end=1.0", "--set", "constant_heating.enabled=true"])
+    import csv
+    with open(f"{d}/third/timeline.csv") as f:
+        rows = list(csv.reader(f))
+    head = rows[0]
+    c.check(head[-2:] == ["W_uniform_field", "E_heating"], f"header after the restart: {head}")
+    kept = [r for r in rows[1:] if int(r[0]) <= 50]
+    c.check(len(kept) == 51 and all(r[-1] == "" and r[-2] != "" for r in kept),
+            "rows before the restart are not carried over under the new header")
+    c.check(all(r[-1] != "" for r in rows[1:] if int(r[0]) > 50), "rows after lack E_heating")
+    c.check(all(len(r) == len(head) for r in rows), "ragged timeline.csv")
 
 
 def constant_heating(exe, d):
