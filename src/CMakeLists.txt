@@ -20,6 +20,7 @@ add_subdirectory(run)
 add_subdirectory(ics)
 add_subdirectory(pipeline)
 add_subdirectory(powerspectrum)
+add_subdirectory(cooling)
 add_subdirectory(none)
 
 foreach(m IN LISTS MULTIZOOM_MODULES)
