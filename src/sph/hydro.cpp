@@ -88,25 +88,33 @@ HydroWorkspace::~HydroWorkspace() = default;
 HydroWorkspace::HydroWorkspace(HydroWorkspace&&) noexcept = default;
 HydroWorkspace& HydroWorkspace::operator=(HydroWorkspace&&) noexcept = default;
 
+namespace {
+
+// Densities, then forces, on a tree already built (one tree for both loops: the positions do not
+// change).
+HydroStats step_on_tree(const GasTree& gt, Particles& p, const Particles& ghosts,
+                        const Periodicity& per, const HydroParams& prm, HydroWorkspace& ws,
+                        std::span<double> h_over_vsig) {
+  HydroStats st;
+  VelocityGradients* grad = prm.forces.balsara ? &ws.grad : nullptr;
+  st.density = density_on_tree(gt, p, ghosts, per, prm.density, grad);
+  st.forces = forces_on_tree(gt, p, ghosts, per, prm.forces, grad, p.hax, p.hay, p.haz, p.dudt,
+                             ws.force_state, h_over_vsig.empty() ? nullptr : h_over_vsig.data());
+  return st;
+}
+
+}  // namespace
+
 HydroStats hydro_step(Particles& p, const Particles& ghosts, const Periodicity& per,
                       const HydroParams& prm, HydroWorkspace& ws) {
-  std::vector<std::size_t> gas;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.type[i] == static_cast<std::uint8_t>(Species::Gas)) gas.push_back(i);
-  return hydro_step(p, gas, ghosts, per, prm, ws, Kinematics{});
+  return step_on_tree(rebuilt_gas_tree(ws, p, ghosts, per), p, ghosts, per, prm, ws, {});
 }
 
 HydroStats hydro_step(Particles& p, std::span<const std::size_t> members, const Particles& ghosts,
                       const Periodicity& per, const HydroParams& prm, HydroWorkspace& ws,
                       const Kinematics& kin, std::span<double> h_over_vsig) {
-  HydroStats st;
-  VelocityGradients* grad = prm.forces.balsara ? &ws.grad : nullptr;
-  // One tree for both loops: the positions do not change.
-  const GasTree& gt = rebuilt_gas_tree(ws, p, members, ghosts, per, kin);
-  st.density = density_on_tree(gt, p, ghosts, per, prm.density, grad);
-  st.forces = forces_on_tree(gt, p, ghosts, per, prm.forces, grad, p.hax, p.hay, p.haz, p.dudt,
-                             ws.force_state, h_over_vsig.empty() ? nullptr : h_over_vsig.data());
-  return st;
+  return step_on_tree(rebuilt_gas_tree(ws, p, members, ghosts, per, kin), p, ghosts, per, prm, ws,
+                      h_over_vsig);
 }
 
 HydroStats hydro_step(Particles& p, const Periodicity& per, const HydroParams& prm) {

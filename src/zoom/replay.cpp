@@ -244,13 +244,6 @@ Particles Replay::inflow(std::size_t k, std::uint64_t& next_id, FlowTotals& tota
   return add;
 }
 
-std::size_t Replay::insert_inflow(std::size_t k, Particles& p, std::uint64_t& next_id,
-                                  FlowTotals& totals) {
-  const Particles add = inflow(k, next_id, totals);
-  append(p, add);
-  return add.size();
-}
-
 bool Replay::leaves(const Particles& p, std::size_t i, FlowTotals& totals, bool at_face) const {
   if (region_.contains(p.x[i], p.y[i], p.z[i])) return false;
   // Gas within outflow_margin of its support H outside stays (evolved, among the ghosts):
@@ -262,10 +255,6 @@ bool Replay::leaves(const Particles& p, std::size_t i, FlowTotals& totals, bool 
   totals.out_n += 1;
   totals.out_mass += p.mass[i];
   return true;
-}
-
-std::size_t Replay::remove_outside(Particles& p, FlowTotals& totals, bool at_face) const {
-  return keep_if(p, [&](std::size_t i) { return !leaves(p, i, totals, at_face); });
 }
 
 }  // namespace multizoom::zoom

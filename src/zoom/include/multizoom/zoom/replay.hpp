@@ -59,18 +59,11 @@ class Replay {
   /// The ghosts of record k split to the child's resolution, without the children that fall inside
   /// the region.
   Particles ghosts(std::size_t k);
-  /// Appends the inflow of record k, split to the child's resolution and moved inside the region,
-  /// to p; new IDs from next_id. Returns the number inserted.
-  std::size_t insert_inflow(std::size_t k, Particles& p, std::uint64_t& next_id,
-                            FlowTotals& totals);
-  /// Removes the particles of p outside the region (order kept), gas only once beyond
-  /// outflow_margin times its H (all at the face with at_face: the initial cut); returns the
-  /// number removed.
-  std::size_t remove_outside(Particles& p, FlowTotals& totals, bool at_face = false) const;
   /// The inflow of record k, split to the child's resolution and moved inside the region; new IDs
   /// from next_id (the run's allocator), counted in the totals.
   Particles inflow(std::size_t k, std::uint64_t& next_id, FlowTotals& totals);
-  /// Whether particle i of p leaves the region (remove_outside's rule; counted in the totals).
+  /// Whether particle i of p leaves the region: outside it, gas only once beyond outflow_margin
+  /// times its H (all at the face with at_face: the initial cut); counted in the totals.
   bool leaves(const Particles& p, std::size_t i, FlowTotals& totals, bool at_face) const;
 
  private:
