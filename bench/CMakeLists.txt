@@ -33,3 +33,9 @@ endforeach()
 target_link_libraries(bench_sph PRIVATE benchmark::benchmark)
 target_include_directories(bench_sph PRIVATE ${CMAKE_SOURCE_DIR}/src/sph)  # neighbour_groups.hpp
 target_include_directories(sph_memory PRIVATE ${CMAKE_SOURCE_DIR}/src/sph)  # gas_tree.hpp
+
+# Multiphase (bench/README.md): cooling against an SPH step, the cold density and sticky collisions.
+add_executable(bench_multiphase bench_multiphase.cpp)
+target_link_libraries(bench_multiphase PRIVATE multizoom_cooling multizoom_sticky multizoom_sph
+                      multizoom_ics multizoom_core benchmark::benchmark multizoom_warnings)
+target_include_directories(bench_multiphase PRIVATE ${CMAKE_SOURCE_DIR}/src/sph)

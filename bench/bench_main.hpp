@@ -3,9 +3,31 @@
 // it (core/memory.hpp), then the benchmark library's own argument handling and run.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "multizoom/core/memory.hpp"
 
 namespace bench {
+
+/// The particle numbers of $SPH_N (default 100000; "100000 1000000" for both).
+inline std::vector<std::size_t> sizes() {
+  std::vector<std::size_t> out;
+  const char* env = std::getenv("SPH_N");
+  std::istringstream in(env && *env ? env : "100000");
+  for (std::size_t v; in >> v;) out.push_back(v);
+  return out;
+}
+
+/// Registers f(state, a...) as benchmark `name`, timed in wall-clock milliseconds.
+template <class F, class... A>
+void add(const std::string& name, F f, A... a) {
+  benchmark::RegisterBenchmark(name.c_str(), [f, a...](benchmark::State& s) { f(s, a...); })
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+}
 
 inline int run_benchmarks(int argc, char** argv) {
   multizoom::keep_freed_memory();

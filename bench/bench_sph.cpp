@@ -229,42 +229,28 @@ void BM_SphStep(benchmark::State& state, std::size_t n, double ngb, int threads)
   state.counters["redone"] = widened / (it * static_cast<double>(p.size()));
 }
 
-std::vector<std::size_t> sizes() {
-  std::vector<std::size_t> out;
-  const char* env = std::getenv("SPH_N");
-  std::istringstream in(env && *env ? env : "100000");
-  for (std::size_t v; in >> v;) out.push_back(v);
-  return out;
-}
-
-template <class F, class... A>
-void add(const std::string& name, F f, A... a) {
-  benchmark::RegisterBenchmark(name.c_str(), [f, a...](benchmark::State& s) { f(s, a...); })
-      ->UseRealTime()
-      ->Unit(benchmark::kMillisecond);
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (std::size_t n : sizes()) {
+  for (std::size_t n : bench::sizes()) {
     const std::string sn = "/N:" + std::to_string(n);
     for (int th : {1, 2})
-      add("BM_SphTreeBuild" + sn + "/threads:" + std::to_string(th), BM_SphTreeBuild, n, th);
+      bench::add("BM_SphTreeBuild" + sn + "/threads:" + std::to_string(th), BM_SphTreeBuild, n, th);
     for (double ngb : {25.0, 48.0, 64.0})
       for (int th : {1, 2}) {
         const std::string s =
             sn + "/ngb:" + std::to_string(static_cast<int>(ngb)) + "/threads:" + std::to_string(th);
-        add("BM_SphNeighbours" + s, BM_SphNeighbours, n, ngb, th, false, 16);
-        if (ngb == 48.0) add("BM_SphNeighboursOpen" + s, BM_SphNeighbours, n, ngb, th, true, 16);
+        bench::add("BM_SphNeighbours" + s, BM_SphNeighbours, n, ngb, th, false, 16);
+        if (ngb == 48.0)
+          bench::add("BM_SphNeighboursOpen" + s, BM_SphNeighbours, n, ngb, th, true, 16);
         if (ngb == 48.0 && th == 1)
           for (int leaf : {4, 8, 32, 64})
-            add("BM_SphNeighboursLeaf" + s + "/leaf:" + std::to_string(leaf), BM_SphNeighbours, n,
-                ngb, th, false, leaf);
-        add("BM_SphGroupGather" + s, BM_SphGroupGather, n, ngb, th);
-        add("BM_SphDensity" + s, BM_SphDensity, n, ngb, th);
-        add("BM_SphForces" + s, BM_SphForces, n, ngb, th);
-        add("BM_SphStep" + s, BM_SphStep, n, ngb, th);
+            bench::add("BM_SphNeighboursLeaf" + s + "/leaf:" + std::to_string(leaf),
+                       BM_SphNeighbours, n, ngb, th, false, leaf);
+        bench::add("BM_SphGroupGather" + s, BM_SphGroupGather, n, ngb, th);
+        bench::add("BM_SphDensity" + s, BM_SphDensity, n, ngb, th);
+        bench::add("BM_SphForces" + s, BM_SphForces, n, ngb, th);
+        bench::add("BM_SphStep" + s, BM_SphStep, n, ngb, th);
       }
   }
   return bench::run_benchmarks(argc, argv);

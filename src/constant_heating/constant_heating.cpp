@@ -71,6 +71,7 @@ Params parse(const YAML::Node& section) {
 
 std::unique_ptr<module::Module> make(const YAML::Node& used, const module::Frame& frame,
                                      const Particles& /*p*/) {
+  if (!used["constant_heating"]) return nullptr;  // section absent: off
   const Params prm = parse(used["constant_heating"]);
   if (!prm.enabled) return nullptr;
   if (frame.comoving())

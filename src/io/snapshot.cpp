@@ -295,7 +295,7 @@ void gather1(const std::vector<std::size_t>& idx, const std::vector<T>& a, std::
 // The table's snapshot datasets of type t (fields of the same dataset are its columns), in table
 // order: gravity fields only when `with_gravity`, kIfNonZero fields only when some value is not 0.
 void write_fields(hid_t g, const Particles& p, const std::vector<std::size_t>& idx, int t,
-                  bool with_gravity) {
+                  bool with_gravity, const std::vector<std::string>& always) {
   const hsize_t n = idx.size();
   std::vector<double> buf;
   std::vector<std::uint64_t> ids;
@@ -316,8 +316,9 @@ void write_fields(hid_t g, const Particles& p, const std::vector<std::size_t>& i
             },
             kFields[k + j].member);
     };
+    const bool forced = std::find(always.begin(), always.end(), fl.dataset) != always.end();
     auto nonzero = [&](const auto& v) {
-      return !(fl.use & kIfNonZero) ||
+      return !(fl.use & kIfNonZero) || forced ||
              std::any_of(v.begin(), v.end(), [](auto x) { return x != 0; });
     };
     if (std::holds_alternative<std::vector<double> Particles::*>(fl.member)) {
@@ -361,7 +362,7 @@ void write_snapshot(const std::filesystem::path& file, const Particles& p, const
       const auto idx = indices_of_type(p, t);
       if (idx.empty()) continue;
       h5::Handle g = h5::create_group(f, group_name(t));
-      write_fields(g.get(), p, idx, t, info.with_gravity);
+      write_fields(g.get(), p, idx, t, info.with_gravity, info.always);
     }
     for (const ExtraGroup& e : info.extra) {
       h5::Handle g = h5::create_group(f, e.group);

@@ -11,6 +11,15 @@
 
 namespace multizoom::module {
 
+void Frame::require_physical_units(const std::string& section) const {
+  if (!units.physical)
+    throw InputError(fmt::format(
+        "{}: {}.enabled: needs physical units (units.length_in_cm, units.mass_in_g and "
+        "units.velocity_in_cm_per_s), not units.G alone: cooling rates, temperatures and "
+        "heating rates are in cgs",
+        origin, section));
+}
+
 double Frame::a_of(double t) const {
   if (!background) return 1.0;
   return background->advance(a_begin, std::max(0.0, t - t_begin));

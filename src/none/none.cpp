@@ -34,7 +34,7 @@ class NoneModule final : public module::Module {
   // A fresh run's first forces are computed (and the particles in Morton order): a first record.
   void after_initial_forces(module::World& /*w*/, double /*t*/) override {}
   // Before snapshot `index` at time t: groups on the fly, derived fields.
-  void at_output(const module::World& /*w*/, std::size_t /*index*/, double /*t*/) override {}
+  void at_output(module::World& /*w*/, std::size_t /*index*/, double /*t*/) override {}
   // Timeline columns (cumulative energies, masses) and their values, in the same order.
   std::vector<std::string> columns() const override { return {}; }
   void column_values(const Particles& /*p*/, std::vector<double>& /*out*/) const override {}
@@ -70,6 +70,7 @@ Params parse(const YAML::Node& section, const std::string& /*origin*/) {
 
 std::unique_ptr<module::Module> make(const YAML::Node& used, const module::Frame& frame,
                                      const Particles& /*p*/) {
+  if (!used["none"]) return nullptr;  // section absent: off
   const Params prm = parse(used["none"], frame.origin);
   if (!prm.enabled) return nullptr;
   return std::make_unique<NoneModule>(prm, frame);

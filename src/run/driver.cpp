@@ -96,6 +96,7 @@ void Driver::setup_physics() {
   frame_.hydro = hydro_;
   frame_.hydro_configured = c_.hydro.enabled;
   frame_.kernel = c_.hydro.density.kernel;
+  frame_.density = c_.hydro.density;
   frame_.gamma = c_.hydro.forces.gamma;
   frame_.gravity = gp;
   frame_.solver = solver_.get();
@@ -216,7 +217,16 @@ long long Driver::run() {
   } else {
     state_.next_output = grid_->next_output(state_.time);
   }
-  Progress progress(grid_->steps_left(state_.time));
+  Progress progress(grid_->steps_left(state_.time), [this] {
+    std::string s;
+    for (const auto& m : modules_) {
+      const std::string e = m->progress(p_);
+      if (e.empty()) continue;
+      if (!s.empty()) s += "  ";
+      s += e;
+    }
+    return s;
+  });
   long long steps = 0;
   double last_ckpt_wall = wall_seconds();
   // A failure inside a step (a force solver's error, a lost write of the recorder) names the

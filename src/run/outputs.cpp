@@ -155,6 +155,7 @@ io::WriteInfo Driver::write_info(double time) const {
   for (const auto& m : modules_) m->parameters(mp);
   for (auto& kv : mp.numbers) w.numbers.push_back(kv);
   for (auto& kv : mp.strings) w.strings.push_back(kv);
+  w.always = mp.datasets;
   return w;
 }
 

@@ -5,13 +5,15 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <utility>
 
 #include "multizoom/core/timers.hpp"
 
 namespace multizoom::run {
 
-Progress::Progress(long long total_steps)
+Progress::Progress(long long total_steps, std::function<std::string()> extra)
     : total_(std::max(1LL, total_steps)),
+      extra_(std::move(extra)),
       tty_(isatty(STDERR_FILENO) == 1),
       start_(wall_seconds()),
       last_print_(start_) {
@@ -41,9 +43,12 @@ void Progress::print(std::uint64_t step, double time, bool final) {
   const double el = now - start_;
   const double rate = el > 0 ? static_cast<double>(done_) / el : 0.0;
   const double eta = rate > 0 ? static_cast<double>(std::max(0LL, total_ - done_)) / rate : 0.0;
-  const std::string line =
-      fmt::format("step {:>8}  time {:<12.6g} {:>9.1f} steps/s  ETA {:>7.1f} s", step, time, rate,
-                  final ? 0.0 : eta);
+  std::string line = fmt::format("step {:>8}  time {:<12.6g} {:>9.1f} steps/s  ETA {:>7.1f} s",
+                                 step, time, rate, final ? 0.0 : eta);
+  if (extra_) {
+    const std::string e = extra_();
+    if (!e.empty()) line += fmt::format("  {}", e);
+  }
   if (tty_)
     std::fprintf(stderr, "\r%s\033[K%s", line.c_str(), final ? "\n" : "");
   else

@@ -57,12 +57,10 @@ config::Schema module_schema() {
 module::ModuleList make_modules(const YAML::Node& used, const module::Frame& frame,
                                 const Particles& p) {
   module::ModuleList out;
-  for (const Entry& e : kRegistry) {
-    bool present = false;
-    for (const auto& sec : e.schema().sections) present = present || used[sec.name];
-    if (!present) continue;
+  // Every module's make is asked (a module may depend on other modules' sections, as the
+  // multiphase bookkeeping does); each returns null when its sections are absent or disabled.
+  for (const Entry& e : kRegistry)
     if (auto m = e.make(used, frame, p)) out.push_back(std::move(m));
-  }
   return out;
 }
 

@@ -82,7 +82,7 @@ StepFactors Driver::factors(double t0, double t1) const {
   f.e0 = f.k0;
   f.e1 = f.k1;
   f.pred = {0.5 * h, 0.5 * h, 0.5 * h, 1.0};
-  f.interval = {state_.step + 1, t0, t1, 1.0, 1.0};
+  f.interval = {state_.step + 1, t0, t1, 1.0, 1.0, h};
   if (bg_) {
     const double a0 = frame_.a_of(t0), a1 = frame_.a_of(t1);
     const auto k =
@@ -97,6 +97,7 @@ StepFactors Driver::factors(double t0, double t1) const {
     f.pred = {k.kick1, k.hydro_kick1, k.energy1, k.a1};
     f.interval.a0 = a0;
     f.interval.a1 = a1;
+    f.interval.drift = k.drift;
   }
   return f;
 }

@@ -117,6 +117,13 @@ HydroStats hydro_step(Particles& p, std::span<const std::size_t> members, const 
                       h_over_vsig);
 }
 
+DensityStats density_of(Particles& p, std::span<const std::size_t> members, const Periodicity& per,
+                        const DensityParams& prm, HydroWorkspace& ws) {
+  const Particles none;
+  return density_on_tree(rebuilt_gas_tree(ws, p, members, none, per, Kinematics{}), p, none, per,
+                         prm, nullptr);
+}
+
 HydroStats hydro_step(Particles& p, const Periodicity& per, const HydroParams& prm) {
   HydroWorkspace ws;
   return hydro_step(p, Particles{}, per, prm, ws);

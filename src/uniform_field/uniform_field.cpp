@@ -91,6 +91,7 @@ Params parse(const YAML::Node& section) {
 
 std::unique_ptr<module::Module> make(const YAML::Node& used, const module::Frame& frame,
                                      const Particles& /*p*/) {
+  if (!used["uniform_field"]) return nullptr;  // section absent: off
   const Params prm = parse(used["uniform_field"]);
   if (!prm.enabled) return nullptr;
   if (frame.periodic)

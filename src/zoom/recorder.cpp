@@ -194,7 +194,8 @@ RecordStats Recorder::record(std::uint64_t step, double time, const Particles& p
   std::vector<std::size_t> ghosts;
   double hmax = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (p.type[i] != gas || !(p.hsml[i] > 0)) continue;
+    // Cold gas (Phase 1) is not SPH: never a ghost (it enters the child as inflow only).
+    if (p.type[i] != gas || p.phase[i] != 0 || !(p.hsml[i] > 0)) continue;
     bool take;
     if (region_.contains(p.x[i], p.y[i], p.z[i])) {
       take = p.rho[i] > 0 &&
@@ -222,7 +223,7 @@ RecordStats Recorder::record(std::uint64_t step, double time, const Particles& p
     std::vector<std::size_t> sources;
     const double reach = (prm_.ghost_margin + 1.0) * hmax;
     for (std::size_t i = 0; i < n; ++i)
-      if (p.type[i] == gas && p.rho[i] > 0 &&
+      if (p.type[i] == gas && p.phase[i] == 0 && p.rho[i] > 0 &&
           periodic_distance(region_, per_, p.x[i], p.y[i], p.z[i]) < reach)
         sources.push_back(i);
     grads = sph_gradients(p, targets, sources, per_, kernel_);

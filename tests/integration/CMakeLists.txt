@@ -41,6 +41,8 @@ multizoom_integration_test(yt_open)
 multizoom_integration_test(cli)
 # The module seam: uniform_field and constant_heating against their analytic answers (~1 s).
 multizoom_integration_test(modules)
+# Cooling, phases, sticky collisions: energy budget, restart, Temperature, bad input (~3 s).
+multizoom_integration_test(multiphase)
 multizoom_integration_test(hydro_energy)
 multizoom_integration_test(ghost_piston TIMEOUT 900)
 multizoom_integration_test(yt_sph)

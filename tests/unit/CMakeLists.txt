@@ -66,6 +66,11 @@ multizoom_unit_test(test_zoom multizoom_zoom multizoom_io)
 multizoom_unit_test(test_zoom_sources multizoom_zoom multizoom_io multizoom_gravity)
 # The module seam: field table, counter-based random numbers, module state, registry, active sets.
 multizoom_unit_test(test_module multizoom_run multizoom_io multizoom_none multizoom_sph)
-# Cooling rates (KWH96) against the Wiersma et al. 2009 CIE table (tests/data/cooling).
+# Cooling rates (KWH96) against the Wiersma et al. 2009 CIE table (data/cooling).
 multizoom_unit_test(test_cooling multizoom_cooling)
 target_compile_definitions(test_cooling PRIVATE MULTIZOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The tabulated cooling models (kwh96, wss09) and their exact integration.
+multizoom_unit_test(test_cooling_table multizoom_cooling)
+target_compile_definitions(test_cooling_table PRIVATE MULTIZOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Sticky particles: the collision laws, the swept test, a cloud against brute force and kinetic theory.
+multizoom_unit_test(test_sticky multizoom_sticky multizoom_module)

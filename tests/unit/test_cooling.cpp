@@ -1,6 +1,6 @@
 // The KWH96 primordial rate set in collisional ionisation equilibrium, against its limits and
 // against an independent calculation: the CLOUDY 07.02 CIE tables of Wiersma, Schaye & Smith 2009
-// (tests/data/cooling/wiersma09_cie.txt, n_He / n_H = 0.0786528, the column nearest X = 0.76).
+// (data/cooling/wiersma09_cie.txt, n_He / n_H = 0.0786528, the column nearest X = 0.76).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,7 +21,7 @@ struct Row {
 
 // T, Lambda / n_H^2 and n_e / n_H of the table's first helium abundance.
 std::vector<Row> wiersma() {
-  std::ifstream in(std::string(MULTIZOOM_SOURCE_DIR) + "/tests/data/cooling/wiersma09_cie.txt");
+  std::ifstream in(std::string(MULTIZOOM_SOURCE_DIR) + "/data/cooling/wiersma09_cie.txt");
   std::vector<Row> rows;
   std::string line;
   while (std::getline(in, line)) {
@@ -77,7 +77,7 @@ TEST(Kwh96, FullyIonisedLimit) {
 // differs by the rate fits' accuracy (Cen 1992: 10 %) times its slope and is not compared.
 TEST(Kwh96, ElectronFractionAgainstWiersma2009) {
   const auto rows = wiersma();
-  ASSERT_EQ(rows.size(), 352u) << "tests/data/cooling/wiersma09_cie.txt";
+  ASSERT_EQ(rows.size(), 352u) << "data/cooling/wiersma09_cie.txt";
   double worst = 0, worst_hot = 0;
   for (const Row& r : rows) {
     if (r.T < 2e4 || r.T > 1e8) continue;

@@ -65,7 +65,8 @@ TEST(Fields, TableListsEveryArrayOfParticles) {
   p.resize(7);
   mz::for_each_field(p,
                      [](const auto& v, const mz::Field& f) { EXPECT_EQ(v.size(), 7u) << f.name; });
-  EXPECT_EQ(mz::particle_bytes(), 18 * 8 + 2 * 8 + 2 * 1u);
+  // 20 doubles (metallicity and temperature: issue 16), 2 uint64 and 2 bytes.
+  EXPECT_EQ(mz::particle_bytes(), 20 * 8 + 2 * 8 + 2 * 1u);
 }
 
 TEST(Fields, CopySelectAppendKeepCarryEveryField) {
@@ -169,6 +170,7 @@ TEST(ModuleState, CheckpointRoundTripAndLegacyCounters) {
   for (auto& t : p.type) t = 1;
   for (auto& m : p.mass) m += 1;
   for (auto& ph : p.phase) ph = 0;
+  for (auto& z : p.metallicity) z = 0.02;  // within the table's [0, 1]
   p.id = {1, 2, 3, 4};
   mz::io::RunState s;
   s.next_id = std::numeric_limits<std::uint64_t>::max();

@@ -83,6 +83,12 @@ inline constexpr Field kFields[] = {
      kInSnapshot | kInCheckpoint | kInRecord | kRequired, 0.0},
     {"phase", &Particles::phase, "Phase", 0, 1, kGasOnly,
      kInSnapshot | kInCheckpoint | kInRecord | kRequired, 0.0, 1.0},
+    // Metals (gas and stars): absent in older checkpoints and records (zero then).
+    {"metallicity", &Particles::metallicity, "Metallicity", 0, 1, kGasOnly | type_bit(4),
+     kInSnapshot | kInCheckpoint | kInRecord | kIfNonZero, 0.0, 1.0},
+    // Derived from u at each snapshot (not evolved: not checkpointed, not recorded).
+    {"temperature", &Particles::temperature, "Temperature", 0, 1, kGasOnly,
+     kInSnapshot | kIfNonZero, 0.0},
     {"ax", &Particles::ax, "Acceleration", 0, 3, kAllTypes,
      kInSnapshot | kGravityOutput | kInCheckpoint | kInRecord | kRequired},
     {"ay", &Particles::ay, "Acceleration", 1, 3, kAllTypes,

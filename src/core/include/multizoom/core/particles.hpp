@@ -33,6 +33,9 @@ struct Particles {
   std::vector<std::uint64_t> parent_id;  ///< ID of the particle this one was split from (0: none)
   std::vector<std::uint8_t> type;        ///< GADGET particle type (Species)
   std::vector<std::uint8_t> phase;       ///< gas phase: 0 warm, 1 cold (0 for other species)
+  std::vector<double> metallicity;       ///< gas and stars: metal mass fraction Z
+  std::vector<double> temperature;       ///< gas: temperature [K] (derived from u by the multiphase
+                                         ///< model at each snapshot; 0 without it)
 
   /// Number of particles.
   std::size_t size() const { return x.size(); }

@@ -63,6 +63,8 @@ struct WriteInfo {
   std::vector<std::pair<std::string, double>> numbers;       ///< extra /Parameters attributes
   std::vector<std::pair<std::string, std::string>> strings;  ///< extra /Parameters attributes
   bool with_gravity = true;  ///< also write Acceleration and Potential
+  /// Datasets of kIfNonZero fields written even when every value is zero.
+  std::vector<std::string> always;
   /// Extra /Header attributes (e.g. GADGET's Omega0, OmegaLambda, HubbleParam of a cosmological
   /// run, by which yt recognises one).
   std::vector<std::pair<std::string, double>> header_numbers;

@@ -11,6 +11,7 @@
 #include "multizoom/core/units.hpp"
 #include "multizoom/cosmology/background.hpp"
 #include "multizoom/gravity/gravity.hpp"
+#include "multizoom/sph/density.hpp"
 #include "multizoom/sph/kernel.hpp"
 
 namespace multizoom::module {
@@ -52,10 +53,14 @@ struct Frame {
   bool hydro_configured = false;  ///< hydro.enabled (whether or not gas is present)
   sph::KernelType kernel = sph::KernelType::CubicSpline;  ///< the SPH kernel
   double gamma = 5.0 / 3.0;                               ///< adiabatic index
-  gravity::Params gravity;                  ///< validated gravity section (G from the units)
+  sph::DensityParams density;  ///< the SPH density loop's settings (kernel, neighbour number)
+  gravity::Params gravity;     ///< validated gravity section (G from the units)
   const gravity::Solver* solver = nullptr;  ///< the run's gravity solver (a service)
   Communicator comm;                        ///< reductions over ranks
 
+  /// Throws InputError (exit 2) naming `section` unless the units are physical (all three of
+  /// units.length_in_cm, mass_in_g, velocity_in_cm_per_s): the physics modules need cgs.
+  void require_physical_units(const std::string& section) const;
   /// True in comoving runs.
   bool comoving() const { return background != nullptr; }
   /// Scale factor at cosmic time t (comoving runs; 1 otherwise), from a_begin without

@@ -103,12 +103,18 @@ struct Interval {
   double t1 = 0.0;         ///< end time
   double a0 = 1.0;         ///< scale factor at t0 (comoving runs; 1 otherwise)
   double a1 = 1.0;         ///< scale factor at t1 (comoving runs; 1 otherwise)
+  /// The drift factor of the step: positions moved by drift * v (t1 - t0 outside comoving runs;
+  /// the integral of dt / a^2 with the momenta as velocities in comoving runs).
+  double drift = 0.0;
 };
 
 /// Parameters a module writes into every snapshot's /Parameters group.
 struct Parameters {
   std::vector<std::pair<std::string, double>> numbers;       ///< numeric parameters
   std::vector<std::pair<std::string, std::string>> strings;  ///< text parameters
+  /// Snapshot datasets written even where every value is zero (Metallicity, Temperature of a
+  /// multiphase run: the files then have the same layout at every output).
+  std::vector<std::string> datasets;
 };
 
 /// A run-time module. Verbs are listed in the order the driver calls them (docs/step.md).
@@ -149,13 +155,15 @@ class Module {
   /// The initial state of a fresh run, after the first force computation (the first record).
   virtual void after_initial_forces(World& /*w*/, double /*t*/) {}
   /// At each snapshot, before it is written (groups on the fly, derived fields).
-  virtual void at_output(const World& /*w*/, std::size_t /*index*/, double /*t*/) {}
+  virtual void at_output(World& /*w*/, std::size_t /*index*/, double /*t*/) {}
   /// The parameters it writes into snapshot headers.
   virtual void parameters(Parameters& /*out*/) const {}
   /// Columns it adds to timeline.csv (cumulative energy budgets, masses).
   virtual std::vector<std::string> columns() const { return {}; }
   /// The values of columns(), in the same order.
   virtual void column_values(const Particles& /*p*/, std::vector<double>& /*out*/) const {}
+  /// A short text for the progress line (phase masses), empty for none.
+  virtual std::string progress(const Particles& /*p*/) const { return {}; }
   /// Before each checkpoint: buffers flushed, state stored.
   virtual void save(State& /*s*/) {}
   /// At the end of the run (flush files, print a summary).

@@ -2,6 +2,8 @@
 /// The progress line on stderr: step, time, steps per second and ETA. On a terminal it is one line
 /// rewritten in place; otherwise plain lines at a modest rate (every 10% of the run or 30 s).
 #include <cstdint>
+#include <functional>
+#include <string>
 
 namespace multizoom::run {
 
@@ -9,7 +11,8 @@ namespace multizoom::run {
 class Progress {
  public:
   /// Starts reporting; `total_steps` is the expected number of steps of this invocation.
-  explicit Progress(long long total_steps);
+  /// `extra` (optional) gives text appended to each line (the modules' phase masses).
+  explicit Progress(long long total_steps, std::function<std::string()> extra = {});
   /// Reports that `step` steps are done at simulation time `time`.
   void update(std::uint64_t step, double time);
   /// Ends the line (on a terminal) and prints the final state.
@@ -18,6 +21,7 @@ class Progress {
  private:
   void print(std::uint64_t step, double time, bool final);
   long long total_;
+  std::function<std::string()> extra_;
   long long done_ = 0;
   bool tty_;
   double start_;

@@ -77,4 +77,10 @@ HydroStats hydro_step(Particles& p, std::span<const std::size_t> members, const 
 /// The same without ghosts.
 HydroStats hydro_step(Particles& p, const Periodicity& per, const HydroParams& prm);
 
+/// Densities and smoothing lengths alone of the particles `members` of p (indices, increasing;
+/// any type), summing over the members only (the kernel density of a phase: the cold gas of the
+/// multiphase model). The same loop as compute_density; the workspace's tree is reused.
+DensityStats density_of(Particles& p, std::span<const std::size_t> members, const Periodicity& per,
+                        const DensityParams& prm, HydroWorkspace& ws);
+
 }  // namespace multizoom::sph
