@@ -2,6 +2,7 @@
 
 #include "h5.hpp"
 #include "multizoom/core/error.hpp"
+#include "multizoom/io/boundary.hpp"
 #include "multizoom/io/snapshot.hpp"
 
 namespace multizoom::io {
@@ -69,7 +70,19 @@ std::string describe_file(const std::filesystem::path& file) {
   h5::Handle f = h5::open_read(file.string());
   Walk w;
   w.out = fmt::format("{}\n", file.string());
-  if (h5::exists(f.get(), "Header")) {
+  const bool boundary = h5::exists(f.get(), "Header") && h5::exists(f.get(), "Inflow") &&
+                        h5::has_attribute(h5::open_group(f.get(), "Header").get(), "RegionLo");
+  if (boundary) {
+    // A zoom boundary record: its header, checked as the replay reads it.
+    std::vector<double> times;
+    const BoundaryHeader h = read_boundary_header(file, nullptr, &times);
+    w.out += fmt::format(
+        "  boundary record: region [{:.10g}] + {:.10g}, tidal grid {}^3, {} steps (times {:.10g} "
+        "to {:.10g}), parent step {:.10g}, {}{}\n",
+        fmt::join(h.lo, ", "), h.size, h.grid, times.size(), times.empty() ? 0.0 : times.front(),
+        times.empty() ? 0.0 : times.back(), h.parent_dt, h.periodic ? "periodic" : "open",
+        h.comoving ? ", comoving" : "");
+  } else if (h5::exists(f.get(), "Header")) {
     // Validate like a run would, and summarise.
     const Snapshot s = read_snapshot(file);
     const auto c = s.particles.count_by_type();

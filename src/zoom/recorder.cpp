@@ -209,9 +209,12 @@ RecordStats Recorder::record(std::uint64_t step, double time, const Particles& p
       hmax = std::max(hmax, p.hsml[i]);
     }
   }
+  // Gradients for the warm inflow only: cold inflow (not SPH) is split with zero gradients, so
+  // that its children keep the parent's energy and cold-phase density (gradients taken from the
+  // warm gas around it would mix the two phases).
   std::vector<std::size_t> gas_inflow;
   for (std::size_t i : inflow)
-    if (p.type[i] == gas && p.hsml[i] > 0) {
+    if (p.type[i] == gas && p.phase[i] == 0 && p.hsml[i] > 0) {
       gas_inflow.push_back(i);
       hmax = std::max(hmax, p.hsml[i]);
     }
@@ -238,7 +241,7 @@ RecordStats Recorder::record(std::uint64_t step, double time, const Particles& p
   {
     std::size_t g = 0;
     for (std::size_t k = 0; k < inflow.size(); ++k)
-      if (p.type[inflow[k]] == gas && p.hsml[inflow[k]] > 0) {
+      if (p.type[inflow[k]] == gas && p.phase[inflow[k]] == 0 && p.hsml[inflow[k]] > 0) {
         std::copy_n(&grads[6 * (ghosts.size() + g)], 6, &rec.inflow_grad[6 * k]);
         ++g;
       }

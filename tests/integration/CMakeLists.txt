@@ -43,6 +43,8 @@ multizoom_integration_test(cli)
 multizoom_integration_test(modules)
 # Cooling, phases, sticky collisions: energy budget, restart, Temperature, bad input (~3 s).
 multizoom_integration_test(multiphase)
+# The zoom carries the phases: Phase, Metallicity recorded; cold inflow enters cold, split 8 (~2 s).
+multizoom_integration_test(zoom_phases)
 multizoom_integration_test(hydro_energy)
 multizoom_integration_test(ghost_piston TIMEOUT 900)
 multizoom_integration_test(yt_sph)

@@ -74,3 +74,6 @@ multizoom_unit_test(test_cooling_table multizoom_cooling)
 target_compile_definitions(test_cooling_table PRIVATE MULTIZOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Sticky particles: the collision laws, the swept test, a cloud against brute force and kinetic theory.
 multizoom_unit_test(test_sticky multizoom_sticky multizoom_module)
+# KWH96 against an independent evaluation of the published formulas (tests/data/cooling).
+multizoom_unit_test(test_kwh96_reference multizoom_cooling)
+target_compile_definitions(test_kwh96_reference PRIVATE MULTIZOOM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
