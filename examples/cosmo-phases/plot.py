@@ -49,7 +49,7 @@ def main():
         ax.plot(1 + z, fw, label=f"warm, {label}")
         ax.plot(1 + z, 1 - fw, ls="--", label=f"cold, {label}")
         at = [f"z={zz:g}: {np.interp(zz, z[::-1], fw[::-1]):.3f}" for zz in (30, 15, 10, 6, 4, 3, 2)
-              if z.min() <= zz <= z.max()]
+              if z.min() - 1e-6 <= zz <= z.max()]
         lines.append(f"{name}: warm gas mass fraction " + ", ".join(at))
     ax.set_xscale("log")
     ax.invert_xaxis()

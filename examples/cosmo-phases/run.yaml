@@ -1,18 +1,22 @@
 # The paper's section 4.2 experiment: gas cooling in a cosmological box, warm (SPH) and cold
 # (sticky) phases, with or without reionization heating of the cold gas from z = 15 to 6
-# (run.sh runs both). Units: Mpc/h, 1e10 Msun/h, km/s (h = 0.7); steps of 10 Myr (7.16e-6 time
-# units) and a softening of 20 kpc/h, the paper's first zoom level.
+# (run.sh runs both). Units: Mpc/h, 1e10 Msun/h, km/s (h = 0.7); a softening of 20 kpc/h, the
+# paper's first zoom level, and steps of 5 Myr (3.58e-6 time units): with the paper's 10 Myr the
+# fixed steps are too long for the SPH of the shocked gas in the first haloes (the run stops with
+# non-finite velocities at z = 2.5; comoving runs have no adaptive steps yet). Heating 2e-4
+# erg/g/s, not the default 7e-5: at 7e-5 the heating of cold gas balances the adiabatic loss
+# 2 H u of the expansion below 1e4 K (8100 K at z = 6 at most), so no gas turns warm (README.md).
 ics:          {file: ics.hdf5}
 box:          {periodic: true}
 units:        {length_in_cm: 4.408110830701953e+24, mass_in_g: 2.8405857142857142e+43,
                velocity_in_cm_per_s: 1.0e+5}
 cosmology:    {enabled: true, z_begin: 45, z_end: 2}
-time:         {dt: 7.16e-6}
+time:         {dt: 3.58e-6}
 output:       {dir: out, redshifts: [2, 3, 4, 6, 10, 15]}
 gravity:      {softening: 0.02}
 hydro:        {neighbours: 25}
 cooling:      {enabled: true, model: wss09}
 phases:       {enabled: true, cold_temperature_K: 1.0e4}
 sticky:       {enabled: true, radius: 0.005, beta_r: 0.7, beta_t: 0.7}
-reionization: {enabled: true, z_start: 15, z_end: 6, heating_erg_per_g_s: 7.0e-5}
+reionization: {enabled: true, z_start: 15, z_end: 6, heating_erg_per_g_s: 2.0e-4}
 checkpoint:   {every_steps: 100}

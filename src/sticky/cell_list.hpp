@@ -19,8 +19,10 @@ class CellList {
  public:
   // Builds over the n points (x, y, z)[k] with cells of side >= width (fewer than about 2n
   // cells in all).
+  // `disp` (optional) is each point's displacement, kept in cell order for the pair loop's
+  // distance test.
   void build(const double* x, const double* y, const double* z, std::size_t n,
-             const Periodicity& per, double width) {
+             const Periodicity& per, double width, const double* disp = nullptr) {
     per_ = per;
     const double* c[3] = {x, y, z};
     const double cap = std::max(1.0, std::ceil(std::cbrt(2.0 * static_cast<double>(n))));
@@ -55,10 +57,12 @@ class CellList {
     sx_.resize(n);
     sy_.resize(n);
     sz_.resize(n);
+    sd_.assign(n, 0.0);
     for (std::size_t s = 0; s < n; ++s) {
       sx_[s] = x[order_[s]];
       sy_[s] = y[order_[s]];
       sz_[s] = z[order_[s]];
+      if (disp) sd_[s] = disp[order_[s]];
     }
   }
 
@@ -105,23 +109,33 @@ class CellList {
   }
 
   // Calls visit(k, l, r2) once for every pair of points in the same or adjacent cells (k, l in
-  // the build's numbering; r2 their squared distance, minimum image), cell by cell over the cells
+  // the build's numbering; r2 their squared distance, minimum image) whose displacements are both
+  // at most dmax and whose distance is below radius + d_k + d_l, cell by cell over the cells
   // [c0, c1) (for OpenMP chunks): the cell itself (pairs within) and its 13 forward neighbours.
   // Requires pairs_apply().
   template <class Visit>
-  void for_each_adjacent_pair(std::size_t c0, std::size_t c1, Visit&& visit) const {
+  void for_each_adjacent_pair(std::size_t c0, std::size_t c1, double radius, double dmax,
+                              Visit&& visit) const {
     static constexpr int kForward[13][3] = {
         {0, 0, 1},  {0, 1, -1}, {0, 1, 0}, {0, 1, 1},  {1, -1, -1}, {1, -1, 0}, {1, -1, 1},
         {1, 0, -1}, {1, 0, 0},  {1, 0, 1}, {1, 1, -1}, {1, 1, 0},   {1, 1, 1}};
+    auto pair = [&](std::uint32_t s, std::uint32_t t, double shx, double shy, double shz) {
+      if (sd_[t] > dmax) return;
+      const double dx = sx_[t] + shx - sx_[s], dy = sy_[t] + shy - sy_[s],
+                   dz = sz_[t] + shz - sz_[s];
+      const double r2 = dx * dx + dy * dy + dz * dz, reach = radius + sd_[s] + sd_[t];
+      if (r2 < reach * reach) visit(order_[s], order_[t], r2);
+    };
     for (std::size_t c = c0; c < c1; ++c) {
       const std::uint32_t b = start_[c], e = start_[c + 1];
       if (b == e) continue;
       // Within the cell and to the forward neighbours: plain differences, the periodic image
       // of a wrapped neighbour cell applied as a shift of its coordinates (cells are at least
       // three per periodic axis, so a neighbour is never its own image).
-      for (std::uint32_t s = b; s < e; ++s)
-        for (std::uint32_t t = s + 1; t < e; ++t)
-          visit(order_[s], order_[t], distance2(s, t, 0.0, 0.0, 0.0));
+      for (std::uint32_t s = b; s < e; ++s) {
+        if (sd_[s] > dmax) continue;
+        for (std::uint32_t t = s + 1; t < e; ++t) pair(s, t, 0.0, 0.0, 0.0);
+      }
       const int i = static_cast<int>(c / (static_cast<std::size_t>(nc_[1]) * nc_[2]));
       const int j = static_cast<int>((c / nc_[2]) % nc_[1]);
       const int k = static_cast<int>(c % nc_[2]);
@@ -140,9 +154,12 @@ class CellList {
         }
         if (!inside) continue;
         const std::size_t d = index(q[0], q[1], q[2]);
-        for (std::uint32_t s = b; s < e; ++s)
-          for (std::uint32_t t = start_[d]; t < start_[d + 1]; ++t)
-            visit(order_[s], order_[t], distance2(s, t, shift[0], shift[1], shift[2]));
+        const std::uint32_t db = start_[d], de = start_[d + 1];
+        if (db == de) continue;
+        for (std::uint32_t s = b; s < e; ++s) {
+          if (sd_[s] > dmax) continue;
+          for (std::uint32_t t = db; t < de; ++t) pair(s, t, shift[0], shift[1], shift[2]);
+        }
       }
     }
   }
@@ -151,10 +168,6 @@ class CellList {
   std::size_t cells() const { return start_.size() - 1; }
 
  private:
-  double distance2(std::uint32_t s, std::uint32_t t, double shx, double shy, double shz) const {
-    const double dx = sx_[t] + shx - sx_[s], dy = sy_[t] + shy - sy_[s], dz = sz_[t] + shz - sz_[s];
-    return dx * dx + dy * dy + dz * dz;
-  }
   int cell_of(double v, int a) const {
     const int c = static_cast<int>(std::floor((v - lo_[a]) / w_[a]));
     return std::clamp(c, 0, nc_[a] - 1);
@@ -169,7 +182,7 @@ class CellList {
   std::array<int, 3> nc_{1, 1, 1};
   std::vector<std::uint32_t> start_, order_;
   std::vector<std::size_t> cell_;
-  std::vector<double> sx_, sy_, sz_;
+  std::vector<double> sx_, sy_, sz_, sd_;
 };
 
 }  // namespace multizoom::sticky

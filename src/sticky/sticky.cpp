@@ -141,11 +141,12 @@ StepStats collide_step(Particles& p, std::span<const std::size_t> members, const
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(q), sorted.end());
     const double width = radius + 2.0 * sorted[q];
     CellList cells;
-    cells.build(x.data(), y.data(), z.data(), disp.size(), per, width);
+    cells.build(x.data(), y.data(), z.data(), disp.size(), per, width, disp.data());
     const bool pairs = cells.pairs_apply();
+    // Slow: R + 2 |d| <= width, i.e. |d| <= dmax (the pair loop's members).
+    const double dmax = pairs ? 0.5 * (width - radius) : -1.0;
     std::vector<std::uint8_t> fast(disp.size());
-    for (std::size_t k = 0; k < disp.size(); ++k)
-      fast[k] = !pairs || radius + 2.0 * disp[k] > width ? 1 : 0;
+    for (std::size_t k = 0; k < disp.size(); ++k) fast[k] = disp[k] > dmax ? 1 : 0;
     const std::ptrdiff_t nc = static_cast<std::ptrdiff_t>(cells.cells());
 #pragma omp parallel num_threads(nt)
     {
@@ -155,11 +156,8 @@ StepStats collide_step(Particles& p, std::span<const std::size_t> members, const
 #pragma omp for schedule(static, 64)
         for (std::ptrdiff_t cc = 0; cc < nc; ++cc)
           cells.for_each_adjacent_pair(
-              static_cast<std::size_t>(cc), static_cast<std::size_t>(cc) + 1,
-              [&](std::size_t k, std::size_t l, double r2) {
-                if (fast[k] || fast[l]) return;
-                const double reach = radius + disp[k] + disp[l];
-                if (r2 >= reach * reach) return;  // cannot touch within the step
+              static_cast<std::size_t>(cc), static_cast<std::size_t>(cc) + 1, radius, dmax,
+              [&](std::size_t k, std::size_t l, double /*r2*/) {
                 const std::size_t a = std::min(k, l), b = std::max(k, l);
                 if (test_pair(p, members[a], members[b], per, drift, radius, c)) mine.push_back(c);
               });
