@@ -3,9 +3,8 @@
 # (run.sh runs both). Units: Mpc/h, 1e10 Msun/h, km/s (h = 0.7); a softening of 20 kpc/h, the
 # paper's first zoom level, and steps of 5 Myr (3.58e-6 time units): with the paper's 10 Myr the
 # fixed steps are too long for the SPH of the shocked gas in the first haloes (the run stops with
-# non-finite velocities at z = 2.5; comoving runs have no adaptive steps yet). Heating 2e-4
-# erg/g/s, not the default 7e-5: at 7e-5 the heating of cold gas balances the adiabatic loss
-# 2 H u of the expansion below 1e4 K (8100 K at z = 6 at most), so no gas turns warm (README.md).
+# non-finite velocities at z = 2.5; comoving runs have no adaptive steps yet). The heating is the
+# default 7e-5 erg/g/s (about 2 eV per hydrogen atom from z = 15 to 6).
 ics:          {file: ics.hdf5}
 box:          {periodic: true}
 units:        {length_in_cm: 4.408110830701953e+24, mass_in_g: 2.8405857142857142e+43,
@@ -18,5 +17,5 @@ hydro:        {neighbours: 25}
 cooling:      {enabled: true, model: wss09}
 phases:       {enabled: true, cold_temperature_K: 1.0e4}
 sticky:       {enabled: true, radius: 0.005, beta_r: 0.7, beta_t: 0.7}
-reionization: {enabled: true, z_start: 15, z_end: 6, heating_erg_per_g_s: 2.0e-4}
+reionization: {enabled: true, z_start: 15, z_end: 6, heating_erg_per_g_s: 7.0e-5}
 checkpoint:   {every_steps: 100}

@@ -35,7 +35,7 @@ class Cooling final : public module::Module {
       const double c = th_.cooling_coefficient(p.rho[i], a);
       const double e1 = th_.table().cool(e0, c, p.metallicity[i], dt);
       if (e1 == e0) return 0.0;
-      const double u1 = th_.run_energy(e1, a);
+      const double u1 = std::min(p.u[i], th_.run_energy(e1, a));  // never heats (round-off)
       const double lost = p.mass[i] * (p.u[i] - u1);
       p.u[i] = u1;
       return lost;

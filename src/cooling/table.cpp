@@ -121,12 +121,17 @@ void CoolingTable::finish() {
       need0_[k] = scale0_[k] * evolution(g0_[k], ds_[k]);
     }
   }
-  // ytop_[k]: from the top node down to node k; infinite from the first floor bin down.
-  ytop_.assign(n, INFINITY);
-  ytop_[n - 1] = 0.0;
-  for (std::size_t k = nb; k-- > 0;) {
-    if (floor0_[k]) break;
-    ytop_[k] = ytop_[k + 1] + need0_[k];
+  // The bins between floors form segments; ytop_[k] is the c-time from the top node of node k's
+  // segment down to node k (0 at a segment's top: the top node of the grid, or the low node of a
+  // floor bin), and seg_bottom_[k] the lowest node gas cooling in bin k can reach (the top node
+  // of the highest floor bin below it, or node 0).
+  ytop_.assign(n, 0.0);
+  for (std::size_t k = nb; k-- > 0;) ytop_[k] = floor0_[k] ? 0.0 : ytop_[k + 1] + need0_[k];
+  seg_bottom_.assign(nb, 0);
+  std::uint32_t bottom = 0;
+  for (std::size_t k = 0; k < nb; ++k) {
+    if (floor0_[k]) bottom = static_cast<std::uint32_t>(k + 1);
+    seg_bottom_[k] = bottom;
   }
   // An index over ln u: 8 cells per bin on average.
   const std::size_t cells = 8 * nb;
@@ -219,7 +224,7 @@ double CoolingTable::cool(double u, double c, double Z, double dt) const {
     k = bin_of_energy(l);
     sigma = (l - lu_[k]) / beta_[k];
   }
-  const double z = Z / zsun_;
+  const double z = model_ == Model::Wss09 ? Z / zsun_ : 0.0;  // kwh96 has no metal term
   const double u1 = z > 0 ? walk(k, sigma, tau, z) : walk_primordial(k, sigma, tau);
   return std::min(u, u1);  // never above the start (round-off for a tiny tau)
 }
@@ -232,17 +237,14 @@ double CoolingTable::walk_primordial(std::size_t k, double sigma, double tau) co
     const double sb = evolution_inverse(g0_[k], ea - tau / scale0_[k]);
     return uk_[k] * std::exp(beta_[k] * std::max(0.0, sb));
   }
-  // Below node k: the bin j whose crossing exhausts the rest, from the cumulative times.
-  const double target = ytop_[k] + (tau - need);  // c-time from the top node
-  if (!(target < ytop_[0])) {
-    // Beyond the lowest node, or stopped at a floor: the top node of the highest floor bin
-    // below k (node 0 when there is none).
-    std::size_t f = k;
-    while (f > 0 && !floor0_[f - 1]) --f;
-    return std::exp(lu_[f]);
-  }
-  // ytop_ decreases with the node index: the first node j <= k with ytop_[j] > target.
-  std::size_t lo = 0, hi = k;  // ytop_[lo] > target >= ytop_[hi]
+  // Below node k: the bin j whose crossing exhausts the rest, from the cumulative times of the
+  // segment; beyond its lowest node f the gas stops there (a floor, or the grid's first node).
+  const double target = ytop_[k] + (tau - need);  // c-time from the segment's top node
+  const std::size_t f = seg_bottom_[k];
+  if (!(target < ytop_[f])) return uk_[f];
+  // ytop_ grows downwards within the segment: the node j in [f, k) with ytop_[j] > target >=
+  // ytop_[j + 1].
+  std::size_t lo = f, hi = k;  // ytop_[lo] > target >= ytop_[hi]
   while (hi - lo > 1) {
     const std::size_t mid = (lo + hi) / 2;
     (ytop_[mid] > target ? lo : hi) = mid;
@@ -253,9 +255,6 @@ double CoolingTable::walk_primordial(std::size_t k, double sigma, double tau) co
   return uk_[j] * std::exp(beta_[j] * std::clamp(sb, 0.0, ds_[j]));
 }
 
-// With metals the slopes depend on z: one logarithm per bin reached. A whole bin's crossing
-// needs no exponential: e^{g ds} = (u_{k+1} / u_k) (Lambda_k / Lambda_{k+1}) = R, so
-// E(ds) = ds (R - 1) / ln R.
 double CoolingTable::walk(std::size_t k, double sigma, double tau, double z) const {
   double lb = lambda_node(k + 1, z);
   bool inside = true;  // in the first bin (at sigma), else at a bin's top

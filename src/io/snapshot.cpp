@@ -179,7 +179,8 @@ Snapshot read_snapshot(const std::filesystem::path& path) {
       if (!(fl.use & kInSnapshot) || (fl.use & kGravityOutput) || !(fl.types & type_bit(t))) return;
       const std::string ds = fl.dataset;
       if (ds == "Coordinates" || ds == "Velocities" || ds == "ParticleIDs" || ds == "Masses")
-        return;  // read above
+        return;                       // read above
+      if (fl.use & kDerived) return;  // recomputed at each output, never read back
       if (!h5::exists(grp.get(), ds)) return;
       check_shape(ds, static_cast<std::size_t>(fl.components));
       using T = std::decay_t<decltype(dst[0])>;

@@ -17,7 +17,7 @@ class NoneModule final : public module::Module {
   // Restart: restore what save() stored.
   void resume(module::World& /*w*/, const module::State& /*s*/) override {}
   // Particles leaving a region: w.remove_if(...).
-  void after_drift(module::World& /*w*/) override {}
+  void after_drift(module::World& /*w*/, const module::Interval& /*iv*/) override {}
   // Take particles out of SPH (cold gas).
   void select_sph(const Particles& /*p*/, std::vector<std::size_t>& /*members*/) const override {}
   // External accelerations: tg.ax[i] += ... for i < tg.n.

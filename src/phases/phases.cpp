@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <optional>
 
@@ -40,15 +41,20 @@ class Phases final : public module::Module {
   }
   // The first half kick used the cold particles' SPH rates of the force computation in which
   // they were still warm (the partners' share of those pair forces was applied too: momentum and
-  // energy stay conserved); from now on they have none.
-  void after_drift(module::World& w) override {
+  // energy stay conserved); from now on they have none. Cold gas has no thermal evolution: in
+  // comoving runs its physical u is kept over the step, i.e. the entropic u~ = a^(3 (gamma - 1)) u
+  // grows by (a1 / a0)^(3 (gamma - 1)) (the gas does not cool with the expansion).
+  void after_drift(module::World& w, const module::Interval& iv) override {
     Particles& p = w.particles();
+    const double grow =
+        frame_.comoving() ? std::pow(iv.a1 / iv.a0, 3.0 * (frame_.gamma - 1.0)) : 1.0;
     const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
     for (std::ptrdiff_t i = 0; i < n; ++i)
       if (p.type[i] == kGas && p.phase[i] != 0) {
         p.hax[i] = p.hay[i] = p.haz[i] = 0.0;
         p.dudt[i] = 0.0;
+        p.u[i] *= grow;
       }
   }
   // Cold gas is not SPH.
@@ -140,7 +146,15 @@ class Phases final : public module::Module {
     for (std::size_t i = 0; i < p.size(); ++i)
       if (p.type[i] == kGas && p.phase[i] != 0) cold_.push_back(i);
     if (cold_.empty()) return;
-    sph::density_of(p, cold_, per_, frame_.density, ws_);
+    const sph::DensityStats st = sph::density_of(p, cold_, per_, frame_.density, ws_);
+    if (st.not_converged > 0 && !warned_) {
+      warned_ = true;  // once per run: a sparse cold phase stays sparse for many steps
+      std::fprintf(stderr,
+                   "warning: the cold-phase density of %zu of %zu cold particles stopped at "
+                   "hydro.max_iterations (too few cold neighbours within half the box, or "
+                   "coincident particles); their SmoothingLength is the last bracket's\n",
+                   st.not_converged, cold_.size());
+    }
   }
 
   const module::Frame& frame_;
@@ -150,6 +164,7 @@ class Phases final : public module::Module {
   Periodicity per_;
   std::vector<std::size_t> cold_;
   sph::HydroWorkspace ws_;
+  bool warned_ = false;
 };
 
 }  // namespace

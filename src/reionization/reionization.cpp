@@ -31,20 +31,20 @@ class Reionization final : public module::Module {
   void resume(module::World& /*w*/, const module::State& s) override {
     given_ = s.get_double("given", 0.0);
   }
-  // The entropic energy u~ = a^(3 (gamma - 1)) u of cold gas grows by rate times the integral of
-  // a^(3 (gamma - 1)) dt over the part of the step inside the window (midpoint rule on
-  // kQuadrature sub-intervals: the window's edges fall inside one of them).
+  // Cold gas keeps its physical u (phases: no thermal evolution, no expansion cooling), so the
+  // heating adds rate dt_w to it, dt_w the part of the step inside the window (the midpoint
+  // rule on kQuadrature sub-intervals: only the sub-interval holding an edge is approximate);
+  // in the run's variable, u~ += a1^(3 (gamma - 1)) rate dt_w.
   void sources(module::World& w, const module::Interval& iv) override {
     if (iv.a1 <= a_start_ || iv.a0 >= a_end_) return;
     const double h = (iv.t1 - iv.t0) / kQuadrature;
-    const double e = 3.0 * (frame_.gamma - 1.0);
-    double weight = 0.0;
+    double inside = 0.0;
     for (int k = 0; k < kQuadrature; ++k) {
       const double a = frame_.a_of(iv.t0 + (k + 0.5) * h);
-      if (a > a_start_ && a < a_end_) weight += std::pow(a, e) * h;
+      if (a > a_start_ && a < a_end_) inside += h;
     }
-    if (weight == 0.0) return;
-    const double du = rate_ * weight;
+    if (inside == 0.0) return;
+    const double du = rate_ * inside * std::pow(iv.a1, 3.0 * (frame_.gamma - 1.0));
     Particles& p = w.particles();
     given_ += parallel_sum(static_cast<std::ptrdiff_t>(p.size()), [&](std::ptrdiff_t i) {
       if (p.type[i] != kGas || p.phase[i] == 0) return 0.0;
@@ -114,6 +114,12 @@ std::unique_ptr<module::Module> make(const YAML::Node& used, const module::Frame
   if (!(prm.z_end < prm.z_start))
     throw InputError(fmt::format("{}: reionization.z_end: {} must be below z_start ({})",
                                  frame.origin, prm.z_end, prm.z_start));
+  const YAML::Node ph = used["phases"];
+  if (!(ph && ph["enabled"] && ph["enabled"].as<bool>()))
+    throw InputError(fmt::format(
+        "{}: reionization.enabled: needs phases.enabled: true (it heats the cold gas until it "
+        "turns warm; without the phases nothing turns warm and the heating would not stop)",
+        frame.origin));
   return std::make_unique<Reionization>(frame, prm);
 }
 

@@ -115,7 +115,7 @@ void Driver::step(double t_next) {
     drift(ghosts_, f.dr, box_, c_.periodic);
   }
   world_->neighbours().clear();  // positions moved: neighbour indices expire
-  each_module("step", [&](module::Module& m) { m.after_drift(*world_); });
+  each_module("step", [&](module::Module& m) { m.after_drift(*world_, f.interval); });
   force_time_ = t_next;
   compute_forces(f.pred);
   {

@@ -41,7 +41,10 @@ class CellList {
       }
       const double cells = width > 0 ? std::floor(extent_[a] / width) : cap;
       nc_[a] = static_cast<int>(std::clamp(cells, 1.0, cap));
-      w_[a] = extent_[a] > 0 ? extent_[a] / nc_[a] : 1.0;
+      // Periodic: the side tiled exactly (cells >= width unless a single cell spans the side);
+      // open: never narrower than the width (an extent below it is one cell of that width).
+      w_[a] = per.box[a] > 0 ? extent_[a] / nc_[a]
+                             : std::max(extent_[a] / nc_[a], width > 0 ? width : 1.0);
     }
     const std::size_t ncells = static_cast<std::size_t>(nc_[0]) * nc_[1] * nc_[2];
     start_.assign(ncells + 1, 0);
@@ -74,7 +77,8 @@ class CellList {
     int lo[3], hi[3];
     // The cells the cube [p - radius, p + radius] overlaps along each axis.
     for (int a = 0; a < 3; ++a) {
-      const double f = (p[a] - lo_[a]) / w_[a], r = radius / w_[a];
+      // Cell coordinates in double, clamped before the casts (no overflow for any radius).
+      const double f = (p[a] - lo_[a]) / w_[a], r = std::min(radius / w_[a], 4.0 * nc_[a] + 4.0);
       if (per_.box[a] > 0 && 2 * r + 1 >= nc_[a]) {
         lo[a] = 0;
         hi[a] = nc_[a] - 1;  // every cell of the axis once
@@ -169,8 +173,8 @@ class CellList {
 
  private:
   int cell_of(double v, int a) const {
-    const int c = static_cast<int>(std::floor((v - lo_[a]) / w_[a]));
-    return std::clamp(c, 0, nc_[a] - 1);
+    const double c = std::floor((v - lo_[a]) / w_[a]);
+    return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(nc_[a] - 1)));
   }
   int wrap(int c, int a) const { return c < 0 ? c + nc_[a] : (c >= nc_[a] ? c - nc_[a] : c); }
   std::size_t index(int i, int j, int k) const {

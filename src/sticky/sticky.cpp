@@ -33,13 +33,19 @@ bool before(const Candidate& a, const Candidate& b) {
   return a.hi < b.hi;
 }
 
-// The pair (i, j) as a candidate, if it meets the swept test.
-bool test_pair(const Particles& p, std::size_t i, std::size_t j, const Periodicity& per,
-               double drift, double radius, Candidate& c) {
-  const std::array<double, 3> r = {per.wrap(p.x[j] - p.x[i], 0), per.wrap(p.y[j] - p.y[i], 1),
-                                   per.wrap(p.z[j] - p.z[i], 2)};
-  const std::array<double, 3> d = {(p.vx[j] - p.vx[i]) * drift, (p.vy[j] - p.vy[i]) * drift,
-                                   (p.vz[j] - p.vz[i]) * drift};
+// The members' positions and the velocities of their straight-line motion over the step,
+// indexed by member.
+struct Motion {
+  std::vector<double> x, y, z, vx, vy, vz;
+};
+
+// The pair of members (k, l) (particles i, j) as a candidate, if it meets the swept test.
+bool test_pair(const Particles& p, const Motion& mo, std::size_t k, std::size_t l, std::size_t i,
+               std::size_t j, const Periodicity& per, double drift, double radius, Candidate& c) {
+  const std::array<double, 3> r = {per.wrap(mo.x[l] - mo.x[k], 0), per.wrap(mo.y[l] - mo.y[k], 1),
+                                   per.wrap(mo.z[l] - mo.z[k], 2)};
+  const std::array<double, 3> d = {(mo.vx[l] - mo.vx[k]) * drift, (mo.vy[l] - mo.vy[k]) * drift,
+                                   (mo.vz[l] - mo.vz[k]) * drift};
   const double tau = contact(r, d, radius, c.n);
   if (tau < 0) return false;
   c.tau = tau;
@@ -97,23 +103,30 @@ double contact(const std::array<double, 3>& r, const std::array<double, 3>& d, d
 }
 
 StepStats collide_step(Particles& p, std::span<const std::size_t> members, const Periodicity& per,
-                       double drift, const Params& prm, double radius, Search search) {
+                       double drift, const Params& prm, double radius, Search search,
+                       const std::array<const double*, 3>& motion) {
   StepStats st;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(members.size());
   if (n < 2) return st;
   // Each member's displacement over the step; a pair that touches within the step is within
   // R + |d_i| + |d_j| at its end, so the member with the larger displacement (the lower index on
   // a tie) finds it within R + 2 |d|: it owns the pair, and no pair is found twice.
-  std::vector<double> disp(static_cast<std::size_t>(n));
-  std::vector<double> x(disp.size()), y(disp.size()), z(disp.size());
-  for (std::size_t k = 0; k < disp.size(); ++k) {
+  const std::size_t nm = members.size();
+  Motion mo;
+  for (auto* v : {&mo.x, &mo.y, &mo.z, &mo.vx, &mo.vy, &mo.vz}) v->resize(nm);
+  std::vector<double> disp(nm);
+  for (std::size_t k = 0; k < nm; ++k) {
     const std::size_t i = members[k];
-    disp[k] =
-        std::abs(drift) * std::sqrt(p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i]);
-    x[k] = p.x[i];
-    y[k] = p.y[i];
-    z[k] = p.z[i];
+    mo.x[k] = p.x[i];
+    mo.y[k] = p.y[i];
+    mo.z[k] = p.z[i];
+    mo.vx[k] = motion[0] ? motion[0][k] : p.vx[i];
+    mo.vy[k] = motion[1] ? motion[1][k] : p.vy[i];
+    mo.vz[k] = motion[2] ? motion[2][k] : p.vz[i];
+    disp[k] = std::abs(drift) *
+              std::sqrt(mo.vx[k] * mo.vx[k] + mo.vy[k] * mo.vy[k] + mo.vz[k] * mo.vz[k]);
   }
+  const std::vector<double>&x = mo.x, &y = mo.y, &z = mo.z;
   auto owns = [&](std::size_t k, std::size_t l) {
     return disp[k] > disp[l] || (disp[k] == disp[l] && k < l);
   };
@@ -127,8 +140,9 @@ StepStats collide_step(Particles& p, std::span<const std::size_t> members, const
 #pragma omp for schedule(static)
       for (std::ptrdiff_t k = 0; k < n; ++k)
         for (std::ptrdiff_t l = k + 1; l < n; ++l)
-          if (test_pair(p, members[static_cast<std::size_t>(k)],
-                        members[static_cast<std::size_t>(l)], per, drift, radius, c))
+          if (test_pair(p, mo, static_cast<std::size_t>(k), static_cast<std::size_t>(l),
+                        members[static_cast<std::size_t>(k)], members[static_cast<std::size_t>(l)],
+                        per, drift, radius, c))
             mine.push_back(c);
     }
   } else {
@@ -159,22 +173,23 @@ StepStats collide_step(Particles& p, std::span<const std::size_t> members, const
               static_cast<std::size_t>(cc), static_cast<std::size_t>(cc) + 1, radius, dmax,
               [&](std::size_t k, std::size_t l, double /*r2*/) {
                 const std::size_t a = std::min(k, l), b = std::max(k, l);
-                if (test_pair(p, members[a], members[b], per, drift, radius, c)) mine.push_back(c);
+                if (test_pair(p, mo, a, b, members[a], members[b], per, drift, radius, c))
+                  mine.push_back(c);
               });
       }
 #pragma omp for schedule(static)
       for (std::ptrdiff_t k = 0; k < n; ++k) {
         const std::size_t ks = static_cast<std::size_t>(k);
         if (!fast[ks]) continue;
-        cells.for_each_within(x[ks], y[ks], z[ks], radius + 2.0 * disp[ks],
-                              [&](std::size_t l, double r2) {
-                                if (l == ks || (fast[l] && !owns(ks, l))) return;
-                                const double reach = radius + disp[ks] + disp[l];
-                                if (r2 >= reach * reach) return;
-                                const std::size_t a = std::min(ks, l), b = std::max(ks, l);
-                                if (test_pair(p, members[a], members[b], per, drift, radius, c))
-                                  mine.push_back(c);
-                              });
+        cells.for_each_within(
+            x[ks], y[ks], z[ks], radius + 2.0 * disp[ks], [&](std::size_t l, double r2) {
+              if (l == ks || (fast[l] && !owns(ks, l))) return;
+              const double reach = radius + disp[ks] + disp[l];
+              if (r2 >= reach * reach) return;
+              const std::size_t a = std::min(ks, l), b = std::max(ks, l);
+              if (test_pair(p, mo, a, b, members[a], members[b], per, drift, radius, c))
+                mine.push_back(c);
+            });
       }
     }
   }
@@ -186,9 +201,12 @@ StepStats collide_step(Particles& p, std::span<const std::size_t> members, const
   std::vector<std::uint8_t> busy(p.size(), 0);
   for (const Candidate& c : all) {
     if (busy[c.i] || busy[c.j]) continue;
-    busy[c.i] = busy[c.j] = 1;
     std::array<double, 3> vi = {p.vx[c.i], p.vy[c.i], p.vz[c.i]};
     std::array<double, 3> vj = {p.vx[c.j], p.vy[c.j], p.vz[c.j]};
+    // The response acts on the velocities now (after the step's second kick): a pair the kick
+    // has already turned apart does not collide.
+    if (!(dot({vj[0] - vi[0], vj[1] - vi[1], vj[2] - vi[2]}, c.n) < 0)) continue;
+    busy[c.i] = busy[c.j] = 1;
     st.dissipated += collide(vi, vj, p.mass[c.i], p.mass[c.j], c.n, prm.beta_r, prm.beta_t);
     p.vx[c.i] = vi[0];
     p.vy[c.i] = vi[1];
@@ -209,6 +227,19 @@ class Sticky final : public module::Module {
     if (frame.periodic) per_.box = frame.box;
   }
   std::string name() const override { return "sticky"; }
+  // The cold particles' velocities after the first kick: those the drift moved them with.
+  void after_drift(module::World& w, const module::Interval& /*iv*/) override {
+    const Particles& p = w.particles();
+    drifted_.clear();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.type[i] == kGas && p.phase[i] != 0) drifted_.push_back(i);
+    for (auto* v : {&hvx_, &hvy_, &hvz_}) v->resize(drifted_.size());
+    for (std::size_t k = 0; k < drifted_.size(); ++k) {
+      hvx_[k] = p.vx[drifted_[k]];
+      hvy_[k] = p.vy[drifted_[k]];
+      hvz_[k] = p.vz[drifted_[k]];
+    }
+  }
   void resume(module::World& /*w*/, const module::State& s) override {
     dissipated_ = s.get_double("dissipated", 0.0);
     collisions_ = s.get_u64("collisions", 0);
@@ -225,7 +256,14 @@ class Sticky final : public module::Module {
     };
     cold_ = select(p);
     const double radius = frame_.comoving() ? prm_.radius / iv.a1 : prm_.radius;
-    const StepStats st = collide_step(p, cold_, per_, iv.drift, prm_, radius);
+    // The drift's velocities where the cold set is the one of the drift (a particle that turned
+    // cold at the last step's end is cold since; a set changed in between falls back to the
+    // velocities now).
+    const bool same = drifted_ == cold_;
+    const std::array<const double*, 3> motion = {
+        same ? hvx_.data() : nullptr, same ? hvy_.data() : nullptr, same ? hvz_.data() : nullptr};
+    const StepStats st =
+        collide_step(p, cold_, per_, iv.drift, prm_, radius, Search::CellList, motion);
     dissipated_ += st.dissipated;
     collisions_ += st.collided;
   }
@@ -249,7 +287,8 @@ class Sticky final : public module::Module {
   const module::Frame& frame_;
   Params prm_;
   Periodicity per_;
-  std::vector<std::size_t> cold_;
+  std::vector<std::size_t> cold_, drifted_;
+  std::vector<double> hvx_, hvy_, hvz_;  // velocities of drifted_ after the first kick
   double dissipated_ = 0.0;
   std::uint64_t collisions_ = 0;
 };

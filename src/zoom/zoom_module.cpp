@@ -52,7 +52,7 @@ class ZoomModule final : public module::Module {
   void start(module::World& w, double t) override;
   void resume(module::World& w, const module::State& s) override;
   // After a drift: particles that left the region are removed.
-  void after_drift(module::World& w) override {
+  void after_drift(module::World& w, const module::Interval& /*iv*/) override {
     if (!replay_) return;
     const Particles& p = w.particles();
     step_out_ += w.remove_if([&](std::size_t i) { return replay_->leaves(p, i, totals_, false); });

@@ -54,6 +54,8 @@ D. The Temperature dataset. At t = 0 against an independent mean molecular weigh
    (every warm particle above it, every cold one at or below), and Density and SmoothingLength are
    positive and finite for every gas particle, cold ones included. The snapshots must hold warm
    gas at t = 0.005 and none at the end, so that both sides of the threshold are tested.
+E. Comoving: cold gas keeps its physical energy; reionization heating adds Gamma dt_window
+   (comoving_cold's docstring).
 """
 
 import os
@@ -338,13 +340,77 @@ def bad_input(exe, d, good):
     case("negative metallicity", ["Metallicity"], ics_over=negative_z)
 
 
+COSMO_UNITS = {"length_in_cm": 4.408110830701953e24, "mass_in_g": 2.8405857142857142e43,
+               "velocity_in_cm_per_s": 1.0e5}  # Mpc/h, 1e10 Msun/h, km/s (h = 0.7)
+HEAT = 1.0e-5  # erg/g/s: lifts 100 K gas by ~2000 K over the window, far below the threshold
+
+
+def cosmic_time(z):
+    """Seconds since the big bang in flat LCDM (omega_m 0.3, omega_lambda 0.7, h 0.7: the
+    defaults), t = 2 / (3 H0 sqrt(OL)) asinh(sqrt(OL / Om) a^1.5)."""
+    h0 = 70.0 * 1e5 / 3.0856775814913673e24
+    a = 1.0 / (1.0 + z)
+    return 2.0 / (3.0 * h0 * np.sqrt(0.7)) * np.arcsinh(np.sqrt(0.7 / 0.3) * a**1.5)
+
+
+def comoving_cold(exe, d):
+    """E. Comoving runs: cold gas keeps its physical energy, and reionization heating adds
+    heating_erg_per_g_s times the time spent in the window to it. A 20 Mpc/h box of 8^3 gas
+    and 8^3 dark matter (Zel'dovich ICs at z = 20, gas at 100 K: cold from the start), gravity
+    off (nothing but the expansion acts), steps of 1 Myr to z = 5. Without heating every cold
+    particle's physical InternalEnergy at z = 5 equals its value at z = 20 to 1e-10 (one rescale
+    per step of u~ = a^2 u, ~1000 roundings); with 1e-5 erg/g/s from z = 15 to 6 it rises by
+    exactly 1e-5 (t(z=6) - t(z=15)) (the analytic LCDM ages, no radiation) to 1e-3 (the window's
+    edges are resolved to 1/8 of a step: 2 x 0.125 Myr of its 630 Myr = 4e-4), and the gas stays
+    cold (2000 K above 100 K: far from 1e4). A cold phase that cooled with the expansion (u ~
+    a^-2) would end 14 times lower. Measured: 4.4e-15 and 8.7e-6."""
+    ic = c.write_config(f"{d}/ic.yaml", {
+        "output": {"file": f"{d}/ics.hdf5"},
+        "cosmo_ics": {"n": 8, "box": 20.0, "temperature": 100.0},
+        "cosmology": {"z_begin": 20}})
+    r = c.run([exe, "ic", "cosmo", ic], quiet=True, cwd=d)
+    c.check(r.rc == 0, "ic cosmo\n" + r.describe())
+    results = {}
+    for name, heat in (("frozen", None), ("heated", HEAT)):
+        cfg = {"ics": {"file": f"{d}/ics.hdf5"}, "box": {"periodic": True}, "units": COSMO_UNITS,
+               "cosmology": {"enabled": True, "z_begin": 20, "z_end": 5},
+               "time": {"dt": 7.16e-7}, "output": {"dir": name, "redshifts": [5, 20]},
+               "gravity": {"enabled": False}, "phases": {"enabled": True},
+               "checkpoint": {"every_steps": 0}}
+        if heat:
+            cfg["reionization"] = {"enabled": True, "z_start": 15, "z_end": 6,
+                                   "heating_erg_per_g_s": heat}
+        r = c.run([exe, "run", c.write_config(f"{d}/{name}.yaml", cfg), "--threads", THREADS],
+                  quiet=True, cwd=d)
+        c.check(r.rc == 0, f"{name}\n" + r.describe())
+        snaps = []
+        for k in (0, 1):
+            with h5py.File(f"{d}/{name}/snapshot_{k:04d}.hdf5", "r") as f:
+                g = f["PartType0"]
+                o = np.argsort(g["ParticleIDs"][:])
+                snaps.append((g["InternalEnergy"][:][o], g["Phase"][:][o]))
+        (u0, p0), (u1, p1) = snaps
+        c.check(np.all(p0 == 1) and np.all(p1 == 1), f"{name}: not all gas cold")
+        results[name] = (u0, u1)
+    u0, u1 = results["frozen"]
+    frozen = np.max(np.abs(u1 / u0 - 1))
+    print(f"cold gas without heating: max |u(z=5) / u(z=20) - 1| = {frozen:.2e} (limit 1e-10)")
+    c.check(frozen < 1e-10, "cold gas did not keep its physical energy")
+    u0, u1 = results["heated"]
+    expect = HEAT * (cosmic_time(6.0) - cosmic_time(15.0)) / 1e10  # (km/s)^2
+    gain = np.max(np.abs((u1 - u0) / expect - 1))
+    print(f"reionization heating: (u(z=5) - u(z=20)) / (Gamma dt_window) - 1 = {gain:.2e} "
+          f"(expected gain {expect:.4g} (km/s)^2; limit 1e-3)")
+    c.check(gain < 1e-3, "reionization heating differs from Gamma times the window")
+
+
 def body():
     exe, _, scratch = c.args()
     good = box_particles()
     pos, vel, mass, u, phase, z = good
     ics = write_ics(f"{scratch}/ics.hdf5", pos, vel, mass, u, phase, z)
     dirs = {}
-    for name in ("bad_input", "budget", "restart"):
+    for name in ("bad_input", "budget", "restart", "comoving"):
         dirs[name] = os.path.join(scratch, name)
         os.makedirs(dirs[name])
     print("--- bad input")
@@ -355,6 +421,8 @@ def body():
     restart(exe, dirs["restart"], ics, ref)
     print("--- temperature")
     temperature(ref, phase)
+    print("--- comoving cold gas and reionization heating")
+    comoving_cold(exe, dirs["comoving"])
 
 
 if __name__ == "__main__":

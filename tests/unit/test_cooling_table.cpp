@@ -7,7 +7,8 @@
 // - the exact integration against an independent numerical integration (RK4 in ln u with steps
 //   far below the cooling time) of the same tabulated law, for steps from 1e-3 to 1e3 cooling
 //   times: within 1e-6 relative (the RK4 error at 20000 steps); two half steps equal one step
-//   (the integration is exact, so it composes) to 1e-10; it never heats and stops at the floor.
+//   (the integration is exact, so it composes) to 1e-10; it never heats and stops at the floor,
+//   for a finite budget as for an endless one.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -129,13 +130,26 @@ TEST(CoolingTable, ExactIntegrationAgainstRungeKutta) {
           const double half = t.cool(t.cool(u0, c, Z, 0.5 * dt), c, Z, 0.5 * dt);
           EXPECT_NEAR(exact, half, 1e-10 * exact);
         }
-        // An endless step ends at the floor (the lowest node above which Lambda > 0: near
-        // 9300 K for wss09's H+He, 100 K with metals or for kwh96's exponential tail), never
-        // below the grid, and stays there.
-        const double floor = t.cool(u0, c, Z, 1e300);
-        EXPECT_LT(t.temperature(floor), 1.2e4);
-        EXPECT_GE(t.temperature(floor), 99.0);
-        EXPECT_EQ(t.cool(floor, c, Z, 1e300), floor);
+        // A long finite step (c dt = 1e45, beyond the time to reach wss09's H+He floor) and an
+        // endless one (c dt overflows to infinity) end at or above the floor (the lowest node
+        // above which Lambda > 0: about 520 K for wss09's H+He; with metals or for kwh96's
+        // exponential tail Lambda stays positive to 100 K), never below the grid.
+        for (double tau : {1e45, 1e300 * c}) {
+          const double end = t.cool(u0, c, Z, tau / c);
+          EXPECT_LT(t.temperature(end), 1.2e4);
+          EXPECT_GE(t.temperature(end), 99.0);
+          EXPECT_LE(t.cool(end, c, Z, tau / c), end);
+          if (m == co::Model::Wss09 && Z == 0) {
+            // The floor node exactly, and it stays there.
+            std::size_t k = t.size() - 1;
+            while (k > 0 && t.node_lambda_hhe(k - 1) > 0) --k;
+            EXPECT_NEAR(t.temperature(end), t.node_temperature(k), 1e-9 * t.node_temperature(k))
+                << "T0 " << T0 << " tau " << tau;
+            EXPECT_GT(t.node_temperature(k), 400.0);
+            EXPECT_LT(t.node_temperature(k), 600.0);
+            EXPECT_EQ(t.cool(end, c, Z, tau / c), end);
+          }
+        }
       }
     }
   }

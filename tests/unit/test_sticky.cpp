@@ -162,14 +162,43 @@ TEST(Sticky, CloudConservesMomentumAndMatchesBruteForce) {
     EXPECT_EQ(o.vy, q.vy);
     ASSERT_GT(so.collided, 10u);
   }
-  // The same with one thread and with two: the same collisions, bit for bit.
-  Particles c = cloud(3000, side, 1.0, 7);
+  // One thread and four (whatever OMP_NUM_THREADS says): the same collisions, bit for bit.
+  Particles c1 = cloud(3000, side, 1.0, 7), c4 = c1;
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
-  st::collide_step(c, members, per, drift, prm, radius);
+  st::collide_step(c1, members, per, drift, prm, radius);
+  omp_set_num_threads(4);
+  st::collide_step(c4, members, per, drift, prm, radius);
   omp_set_num_threads(threads);
-  EXPECT_EQ(a.vx, c.vx);
-  EXPECT_EQ(a.vz, c.vz);
+  EXPECT_EQ(a.vx, c1.vx);
+  EXPECT_EQ(a.vz, c1.vz);
+  EXPECT_EQ(c4.vx, c1.vx);
+  EXPECT_EQ(c4.vy, c1.vy);
+  // Fewer than three cells per periodic axis (a radius of a third of the box: every member
+  // queries all cells once), and an open box flat along z (an extent of zero): the cell list
+  // still equals all pairs.
+  {
+    Particles w = cloud(300, side, 1.0, 21), wb = w;
+    const auto mw = all(w);
+    const auto sw = st::collide_step(w, mw, per, drift, prm, 0.34);
+    const auto sb2 = st::collide_step(wb, mw, per, drift, prm, 0.34, st::Search::AllPairs);
+    EXPECT_EQ(sw.pairs, sb2.pairs);
+    EXPECT_EQ(w.vx, wb.vx);
+    ASSERT_GT(sw.collided, 10u);
+    Particles f = cloud(2000, side, 1.0, 23);
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      f.z[i] = 0.5;
+      f.vz[i] = 0.0;
+    }
+    Particles fb = f;
+    const auto mf = all(f);
+    const auto sf = st::collide_step(f, mf, Periodicity{}, drift, prm, radius);
+    const auto sfb =
+        st::collide_step(fb, mf, Periodicity{}, drift, prm, radius, st::Search::AllPairs);
+    EXPECT_EQ(sf.pairs, sfb.pairs);
+    EXPECT_EQ(f.vx, fb.vx);
+    ASSERT_GT(sf.collided, 10u);
+  }
   // A second step on the same positions (the pairs held back because a partner was busy) still
   // never creates energy.
   const auto s2 = st::collide_step(a, members, per, drift, prm, radius);

@@ -81,13 +81,14 @@ class CoolingTable {
   // Per bin k (nodes k, k + 1): ds = ln T_{k+1} - ln T_k, beta (slope of ln u in ln T), u_k, and
   // for the H+He cooling alone (z = 0): alpha (slope of ln Lambda), g = beta - alpha, the scale
   // beta u_k / Lambda_k, the c-time to cross the whole bin, and ytop_[k] the c-time from the top
-  // node down to node k (infinite below a bin with Lambda <= 0 at a node: the floor).
+  // node of k's segment (bins between floors, where Lambda <= 0 at a node) down to node k.
   std::vector<double> ds_, beta_, uk_, ur_, alpha0_, g0_, scale0_, need0_,
-      ytop_;                           // ur: u_{k+1} / u_k
-  std::vector<bool> floor0_;           // bin k is a floor at z = 0
-  std::vector<double> llh_;            // ln Lambda_HHe at the nodes (-inf where 0)
-  std::vector<std::uint32_t> uindex_;  // ln u cells -> the bin at the cell's start
-  double ucell0_ = 0, ucell_inv_ = 0;  // first cell's ln u, cells per unit ln u
+      ytop_;                               // ur: u_{k+1} / u_k
+  std::vector<bool> floor0_;               // bin k is a floor at z = 0
+  std::vector<std::uint32_t> seg_bottom_;  // the lowest node reachable from bin k at z = 0
+  std::vector<double> llh_;                // ln Lambda_HHe at the nodes (-inf where 0)
+  std::vector<std::uint32_t> uindex_;      // ln u cells -> the bin at the cell's start
+  double ucell0_ = 0, ucell_inv_ = 0;      // first cell's ln u, cells per unit ln u
 };
 
 /// The model of a `cooling.model` name ("kwh96", "wss09"); false when unknown.

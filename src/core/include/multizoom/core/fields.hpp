@@ -25,6 +25,7 @@ enum FieldUse : std::uint8_t {
   kIfNonZero = 32,      ///< in snapshots only when some particle of the type has a non-zero value
   kRequired = 64,       ///< checkpoints must hold it (else absent reads as zero); records hold
                         ///< every kInRecord field
+  kDerived = 128,       ///< written in snapshots, never read back from a file (derived at output)
 };
 
 /// Particle-type masks of Field::types.
@@ -88,7 +89,7 @@ inline constexpr Field kFields[] = {
      kInSnapshot | kInCheckpoint | kInRecord | kIfNonZero, 0.0, 1.0},
     // Derived from u at each snapshot (not evolved: not checkpointed, not recorded).
     {"temperature", &Particles::temperature, "Temperature", 0, 1, kGasOnly,
-     kInSnapshot | kIfNonZero, 0.0},
+     kInSnapshot | kIfNonZero | kDerived, 0.0},
     {"ax", &Particles::ax, "Acceleration", 0, 3, kAllTypes,
      kInSnapshot | kGravityOutput | kInCheckpoint | kInRecord | kRequired},
     {"ay", &Particles::ay, "Acceleration", 1, 3, kAllTypes,

@@ -128,8 +128,9 @@ class Module {
   virtual void start(World& /*w*/, double /*t*/) {}
   /// Restart from a checkpoint: `s` is what save() stored (empty entries when none).
   virtual void resume(World& /*w*/, const State& /*s*/) {}
-  /// After each drift of a step, before the forces (particles that left a region go here).
-  virtual void after_drift(World& /*w*/) {}
+  /// After each drift of the step `iv`, before the forces (particles that left a region go
+  /// here; the velocities are still those the drift used).
+  virtual void after_drift(World& /*w*/, const Interval& /*iv*/) {}
   /// Narrows the SPH members (indices into the particles, increasing; all gas by default): the
   /// multiphase model takes cold gas out.
   virtual void select_sph(const Particles& /*p*/, std::vector<std::size_t>& /*members*/) const {}

@@ -62,10 +62,14 @@ enum class Search {
 };
 
 /// One step of collisions among the particles `members` of p (indices), in the box `per`, with
-/// the drift factor `drift` and the collision radius in the positions' units.
+/// the drift factor `drift` and the collision radius in the positions' units. `motion` (x, y, z
+/// components, indexed by member; null: p's velocities) are the velocities the drift moved the
+/// members with (the half-step ones), for the swept test; the response acts on p's velocities,
+/// and only on pairs still approaching with them.
 StepStats collide_step(Particles& p, std::span<const std::size_t> members, const Periodicity& per,
                        double drift, const Params& prm, double radius,
-                       Search search = Search::CellList);
+                       Search search = Search::CellList,
+                       const std::array<const double*, 3>& motion = {nullptr, nullptr, nullptr});
 
 /// The sticky module when sticky.enabled (else null).
 std::unique_ptr<module::Module> make(const YAML::Node& used, const module::Frame& frame,
