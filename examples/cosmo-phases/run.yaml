@@ -10,7 +10,7 @@ box:          {periodic: true}
 units:        {length_in_cm: 4.408110830701953e+24, mass_in_g: 2.8405857142857142e+43,
                velocity_in_cm_per_s: 1.0e+5}
 cosmology:    {enabled: true, z_begin: 45, z_end: 2}
-time:         {dt: 3.58e-6}
+time:         {dt: 1.79e-6}
 output:       {dir: out, redshifts: [2, 3, 4, 6, 10, 15]}
 gravity:      {softening: 0.02}
 hydro:        {neighbours: 25}

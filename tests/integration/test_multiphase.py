@@ -18,7 +18,8 @@ A. Bad input exits with status 2 and stderr naming the key or dataset: cooling.m
    (names cooling.model and suggests kwh96); cooling.hydrogen_fraction 0 and 1.5; sticky.beta_r
    1.5; sticky.radius 0; reionization.heating_erg_per_g_s -1; reionization in a non-comoving run
    (names reionization and cosmology); reionization.z_end 16 above z_start 15 in a comoving run;
-   cooling with idealised units (units.G only; names cooling); ICs with a PartType0/Phase of 2
+   cooling with idealised units (units.G only; names cooling); reionization without
+   phases.enabled (names both keys); ICs with a PartType0/Phase of 2
    (names Phase) and with a Metallicity of -0.1 (names Metallicity). A control run of the same
    box must succeed, so that the checks are not passed by a program that refuses everything.
 B. The energy budget B = E_total + E_radiated + E_sticky - E_reion - E_feedback stays at B(0) to
@@ -327,6 +328,8 @@ def bad_input(exe, d, good):
     case("z_end above z_start", ["reionization.z_end"], reionization=dict(reion, z_end=16),
          cosmology={"enabled": True, "z_begin": 20, "z_end": 10})
     case("cooling in idealised units", ["cooling"], units={"G": 1.0})
+    case("reionization without phases", ["reionization.enabled", "phases.enabled"],
+         reionization=reion, phases=None, cosmology={"enabled": True, "z_begin": 20, "z_end": 10})
 
     def phase2(ph, zz):
         ph[7] = 2
