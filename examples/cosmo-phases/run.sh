@@ -8,7 +8,7 @@
 #   MULTIZOOM  executable to run (default: build/multizoom of this repository, built if missing)
 #   THREADS    OpenMP threads (default: the OpenMP default, i.e. all cores)
 # Writes OUTDIR/{ics.hdf5, heated/, unheated/ (snapshots at z = 15, 10, 6, 4, 3, 2, timeline.csv),
-# fractions.png, maps.png, summary.txt}. About 15 minutes on 2 cores. Extra arguments go to both
+# fractions.png, maps.png, summary.txt}. About 25 minutes on 2 cores (1300 steps of 2.5 Myr each). Extra arguments go to both
 # runs (e.g. --set cosmology.z_end=4 for a shorter look).
 set -euo pipefail
 

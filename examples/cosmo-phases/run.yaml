@@ -1,9 +1,9 @@
 # The paper's section 4.2 experiment: gas cooling in a cosmological box, warm (SPH) and cold
 # (sticky) phases, with or without reionization heating of the cold gas from z = 15 to 6
 # (run.sh runs both). Units: Mpc/h, 1e10 Msun/h, km/s (h = 0.7); a softening of 20 kpc/h, the
-# paper's first zoom level, and steps of 5 Myr (3.58e-6 time units): with the paper's 10 Myr the
-# fixed steps are too long for the SPH of the shocked gas in the first haloes (the run stops with
-# non-finite velocities at z = 2.5; comoving runs have no adaptive steps yet). The heating is the
+# paper's first zoom level, and steps of 2.5 Myr (1.79e-6 time units): with the paper's 10 Myr,
+# or 5 Myr, the fixed steps are too long for the SPH of the hottest gas in the densest knots (the
+# run stops with non-finite velocities at z = 2.5; comoving runs have no adaptive steps yet). The heating is the
 # default 7e-5 erg/g/s (about 2 eV per hydrogen atom from z = 15 to 6).
 ics:          {file: ics.hdf5}
 box:          {periodic: true}
