@@ -3,6 +3,7 @@
 // it (core/memory.hpp), then the benchmark library's own argument handling and run.
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <sstream>
 #include <string>
@@ -19,6 +20,16 @@ inline std::vector<std::size_t> sizes() {
   std::istringstream in(env && *env ? env : "100000");
   for (std::size_t v; in >> v;) out.push_back(v);
   return out;
+}
+
+/// Sets the counters every particle benchmark reports: items_per_second (n particle updates per
+/// iteration), per_core, threads and N.
+inline void rates(benchmark::State& state, double n, int threads) {
+  const double items = n * static_cast<double>(state.iterations());
+  state.SetItemsProcessed(static_cast<std::int64_t>(items));
+  state.counters["per_core"] = benchmark::Counter(items / threads, benchmark::Counter::kIsRate);
+  state.counters["threads"] = threads;
+  state.counters["N"] = n;
 }
 
 /// Registers f(state, a...) as benchmark `name`, timed in wall-clock milliseconds.

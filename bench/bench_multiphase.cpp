@@ -37,14 +37,6 @@ using multizoom::Particles;
 namespace sph = multizoom::sph;
 namespace module = multizoom::module;
 
-void rates(benchmark::State& state, double n, int threads) {
-  const double items = n * static_cast<double>(state.iterations());
-  state.SetItemsProcessed(static_cast<std::int64_t>(items));
-  state.counters["per_core"] = benchmark::Counter(items / threads, benchmark::Counter::kIsRate);
-  state.counters["threads"] = threads;
-  state.counters["N"] = n;
-}
-
 std::string fmt_g(double v) {
   std::ostringstream o;
   o << v;
@@ -96,7 +88,7 @@ void BM_CoolingStep(benchmark::State& state, std::size_t n, int threads, double 
     m->sources(w, {++step, 0.0, myr, 1.0, 1.0, myr});
     benchmark::DoNotOptimize(p.u.data());
   }
-  rates(state, static_cast<double>(n), threads);
+  bench::rates(state, static_cast<double>(n), threads);
 }
 
 void BM_SphStep(benchmark::State& state, std::size_t n, int threads) {
@@ -109,7 +101,7 @@ void BM_SphStep(benchmark::State& state, std::size_t n, int threads) {
   sph::HydroWorkspace ws;
   bench::full_step(p, per, prm, dt, timers, ws);  // untimed: the workspace grown once
   for (auto _ : state) bench::full_step(p, per, prm, dt, timers, ws);
-  rates(state, static_cast<double>(n), threads);
+  bench::rates(state, static_cast<double>(n), threads);
 }
 
 // Cold particles: the lattice with its converged H, Gaussian velocities of r.m.s. 0.1.
@@ -131,7 +123,7 @@ void BM_ColdDensity(benchmark::State& state, std::size_t n, int threads) {
     sph::density_of(p, members, bench::unit_box(), prm.density, ws);
     benchmark::DoNotOptimize(p.rho.data());
   }
-  rates(state, static_cast<double>(n), threads);
+  bench::rates(state, static_cast<double>(n), threads);
 }
 
 void BM_StickyStep(benchmark::State& state, std::size_t n, int threads) {
@@ -154,7 +146,7 @@ void BM_StickyStep(benchmark::State& state, std::size_t n, int threads) {
     collided += st.collided;
     benchmark::DoNotOptimize(p.vx.data());
   }
-  rates(state, static_cast<double>(n), threads);
+  bench::rates(state, static_cast<double>(n), threads);
   state.counters["collisions_per_s"] =
       benchmark::Counter(static_cast<double>(collided), benchmark::Counter::kIsRate);
   state.counters["collided_fraction"] =

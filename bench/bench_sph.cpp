@@ -64,14 +64,6 @@ const Particles& converged(std::size_t n, double ngb) {
   return *slot;
 }
 
-void rates(benchmark::State& state, double n, int threads) {
-  const double items = n * static_cast<double>(state.iterations());
-  state.SetItemsProcessed(static_cast<std::int64_t>(items));
-  state.counters["per_core"] = benchmark::Counter(items / threads, benchmark::Counter::kIsRate);
-  state.counters["threads"] = threads;
-  state.counters["N"] = n;
-}
-
 void BM_SphTreeBuild(benchmark::State& state, std::size_t n, int threads) {
   const Particles& p = converged(n, 48);
   omp_set_num_threads(threads);
@@ -80,7 +72,7 @@ void BM_SphTreeBuild(benchmark::State& state, std::size_t n, int threads) {
     bench::build_gas_tree(t, p);
     benchmark::DoNotOptimize(t.x.data());
   }
-  rates(state, static_cast<double>(p.size()), threads);
+  bench::rates(state, static_cast<double>(p.size()), threads);
   state.counters["nodes/part"] = static_cast<double>(t.n_nodes()) / static_cast<double>(p.size());
 }
 
@@ -119,7 +111,7 @@ void BM_SphNeighbours(benchmark::State& state, std::size_t n, double ngb, int th
     benchmark::DoNotOptimize(sum);
   }
   const double nd = static_cast<double>(np);
-  rates(state, nd, threads);
+  bench::rates(state, nd, threads);
   state.counters["ngb_in_H"] = within / nd;
   state.counters["cand/part"] = total.candidates / nd;
   state.counters["leaves/part"] = total.leaves / nd;
@@ -159,7 +151,7 @@ void BM_SphGroupGather(benchmark::State& state, std::size_t n, double ngb, int t
     }
   }  // scanned is used below: nothing to keep alive (DoNotOptimize on a double garbles it, GCC 12)
   const double nd = static_cast<double>(p.size());
-  rates(state, nd, threads);
+  bench::rates(state, nd, threads);
   state.counters["targets/group"] = nd / static_cast<double>(ng);
   state.counters["list/target"] = scanned / nd;
 }
@@ -173,7 +165,7 @@ void BM_SphDensity(benchmark::State& state, std::size_t n, double ngb, int threa
     st = sph::compute_density(p, bench::unit_box(), prm.density);
     benchmark::DoNotOptimize(p.rho.data());
   }
-  rates(state, static_cast<double>(p.size()), threads);
+  bench::rates(state, static_cast<double>(p.size()), threads);
   state.counters["ngb_in_H"] = st.mean_neighbours;
   state.counters["iters_max"] = st.max_iterations_used;
 }
@@ -195,7 +187,7 @@ void BM_SphForces(benchmark::State& state, std::size_t n, double ngb, int thread
     evaluate();
     benchmark::DoNotOptimize(p.hax.data());
   }
-  rates(state, static_cast<double>(p.size()), threads);
+  bench::rates(state, static_cast<double>(p.size()), threads);
 }
 
 void BM_SphStep(benchmark::State& state, std::size_t n, double ngb, int threads) {
@@ -220,7 +212,7 @@ void BM_SphStep(benchmark::State& state, std::size_t n, double ngb, int threads)
     iters += st.mean_iterations;
     widened += static_cast<double>(st.widened_lists + st.per_target_queries);
   }
-  rates(state, static_cast<double>(p.size()), threads);
+  bench::rates(state, static_cast<double>(p.size()), threads);
   const double it = static_cast<double>(state.iterations());
   for (const auto& [phase, s] : timers.phases()) state.counters[phase + "_s"] = s / it;
   state.counters["ngb_in_H"] = st.mean_neighbours;

@@ -96,17 +96,14 @@ void CoolingTable::finish() {
   for (std::size_t k = 1; k < n; ++k)
     if (!(lu_[k] > lu_[k - 1]) || !(lt_[k] > lt_[k - 1]))
       throw std::logic_error("cooling table: u(T) is not increasing");
-  llh_.resize(n);
-  for (std::size_t k = 0; k < n; ++k) llh_[k] = lh_[k] > 0 ? std::log(lh_[k]) : -INFINITY;
   const std::size_t nb = n - 1;
   ds_.resize(nb);
   beta_.resize(nb);
   uk_.resize(nb);
   ur_.resize(nb);
-  alpha0_.assign(nb, 0.0);
   g0_.assign(nb, 0.0);
   scale0_.assign(nb, 0.0);
-  need0_.assign(nb, INFINITY);
+  std::vector<double> need(nb, INFINITY);  // c-time to cross each whole bin (z = 0)
   floor0_.assign(nb, true);
   for (std::size_t k = 0; k < nb; ++k) {
     ds_[k] = lt_[k + 1] - lt_[k];
@@ -115,10 +112,9 @@ void CoolingTable::finish() {
     ur_[k] = std::exp(lu_[k + 1] - lu_[k]);
     if (lh_[k] > 0 && lh_[k + 1] > 0) {
       floor0_[k] = false;
-      alpha0_[k] = (llh_[k + 1] - llh_[k]) / ds_[k];
-      g0_[k] = beta_[k] - alpha0_[k];
+      g0_[k] = beta_[k] - std::log(lh_[k + 1] / lh_[k]) / ds_[k];
       scale0_[k] = beta_[k] * uk_[k] / lh_[k];
-      need0_[k] = scale0_[k] * evolution(g0_[k], ds_[k]);
+      need[k] = scale0_[k] * evolution(g0_[k], ds_[k]);
     }
   }
   // The bins between floors form segments; ytop_[k] is the c-time from the top node of node k's
@@ -126,7 +122,7 @@ void CoolingTable::finish() {
   // floor bin), and seg_bottom_[k] the lowest node gas cooling in bin k can reach (the top node
   // of the highest floor bin below it, or node 0).
   ytop_.assign(n, 0.0);
-  for (std::size_t k = nb; k-- > 0;) ytop_[k] = floor0_[k] ? 0.0 : ytop_[k + 1] + need0_[k];
+  for (std::size_t k = nb; k-- > 0;) ytop_[k] = floor0_[k] ? 0.0 : ytop_[k + 1] + need[k];
   seg_bottom_.assign(nb, 0);
   std::uint32_t bottom = 0;
   for (std::size_t k = 0; k < nb; ++k) {

@@ -191,3 +191,32 @@ def main(body):
         sys.exit(1)
     print(f"PASS ({time.monotonic() - t0:.1f} s)", flush=True)
 
+
+
+def write_gas_ics(path, pos, vel, mass, u, box, phase=None, metallicity=None):
+    """Writes an IC file of gas only (PartType0) in the GADGET-4 layout: positions, velocities,
+    masses, specific energies, IDs 1..n, and the multiphase datasets Phase and Metallicity when
+    given; a cubic box of side `box` (0: open). Returns path."""
+    n = len(mass)
+    with h5py.File(path, "w") as f:
+        h = f.create_group("Header")
+        counts = np.array([n, 0, 0, 0, 0, 0], dtype=np.uint64)
+        h.attrs["NumPart_ThisFile"] = counts
+        h.attrs["NumPart_Total"] = counts
+        h.attrs["NumPart_Total_HighWord"] = np.zeros(6, dtype=np.uint64)
+        h.attrs["MassTable"] = np.zeros(6)
+        h.attrs["BoxSize"] = float(box)
+        h.attrs["Time"] = 0.0
+        h.attrs["Redshift"] = 0.0
+        h.attrs["NumFilesPerSnapshot"] = np.int32(1)
+        g = f.create_group("PartType0")
+        g.create_dataset("Coordinates", data=pos)
+        g.create_dataset("Velocities", data=vel)
+        g.create_dataset("ParticleIDs", data=np.arange(1, n + 1, dtype=np.uint64))
+        g.create_dataset("Masses", data=mass)
+        g.create_dataset("InternalEnergy", data=u)
+        if phase is not None:
+            g.create_dataset("Phase", data=np.asarray(phase, dtype=np.uint8))
+        if metallicity is not None:
+            g.create_dataset("Metallicity", data=metallicity)
+    return path

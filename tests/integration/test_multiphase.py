@@ -93,29 +93,7 @@ def T_of_u(u, mu):
 
 
 def write_ics(path, pos, vel, mass, u, phase=None, metallicity=None, box=BOX):
-    n = len(mass)
-    with h5py.File(path, "w") as f:
-        h = f.create_group("Header")
-        counts = np.array([n, 0, 0, 0, 0, 0], dtype=np.uint64)
-        h.attrs["NumPart_ThisFile"] = counts
-        h.attrs["NumPart_Total"] = counts
-        h.attrs["NumPart_Total_HighWord"] = np.zeros(6, dtype=np.uint64)
-        h.attrs["MassTable"] = np.zeros(6)
-        h.attrs["BoxSize"] = float(box)
-        h.attrs["Time"] = 0.0
-        h.attrs["Redshift"] = 0.0
-        h.attrs["NumFilesPerSnapshot"] = np.int32(1)
-        g = f.create_group("PartType0")
-        g.create_dataset("Coordinates", data=pos)
-        g.create_dataset("Velocities", data=vel)
-        g.create_dataset("ParticleIDs", data=np.arange(1, n + 1, dtype=np.uint64))
-        g.create_dataset("Masses", data=mass)
-        g.create_dataset("InternalEnergy", data=u)
-        if phase is not None:
-            g.create_dataset("Phase", data=np.asarray(phase, dtype=np.uint8))
-        if metallicity is not None:
-            g.create_dataset("Metallicity", data=metallicity)
-    return path
+    return c.write_gas_ics(path, pos, vel, mass, u, box, phase, metallicity)
 
 
 def box_particles():

@@ -78,15 +78,13 @@ class CoolingTable {
   std::vector<double> lm_;   // Lambda_metals / n_H^2 at solar abundance (>= 0)
   std::vector<double> lmu_;  // ln mu_k
   std::vector<double> lu_;   // ln u_k
-  // Per bin k (nodes k, k + 1): ds = ln T_{k+1} - ln T_k, beta (slope of ln u in ln T), u_k, and
-  // for the H+He cooling alone (z = 0): alpha (slope of ln Lambda), g = beta - alpha, the scale
-  // beta u_k / Lambda_k, the c-time to cross the whole bin, and ytop_[k] the c-time from the top
-  // node of k's segment (bins between floors, where Lambda <= 0 at a node) down to node k.
-  std::vector<double> ds_, beta_, uk_, ur_, alpha0_, g0_, scale0_, need0_,
-      ytop_;                               // ur: u_{k+1} / u_k
+  // Per bin k (nodes k, k + 1): ds = ln T_{k+1} - ln T_k, beta (slope of ln u in ln T), u_k,
+  // ur = u_{k+1} / u_k, and for the H+He cooling alone (z = 0): g = beta - alpha (alpha the slope
+  // of ln Lambda), the scale beta u_k / Lambda_k, and ytop_[k] the c-time from the top node of
+  // k's segment (bins between floors, where Lambda <= 0 at a node) down to node k.
+  std::vector<double> ds_, beta_, uk_, ur_, g0_, scale0_, ytop_;
   std::vector<bool> floor0_;               // bin k is a floor at z = 0
   std::vector<std::uint32_t> seg_bottom_;  // the lowest node reachable from bin k at z = 0
-  std::vector<double> llh_;                // ln Lambda_HHe at the nodes (-inf where 0)
   std::vector<std::uint32_t> uindex_;      // ln u cells -> the bin at the cell's start
   double ucell0_ = 0, ucell_inv_ = 0;      // first cell's ln u, cells per unit ln u
 };
