@@ -27,15 +27,15 @@ class Cooling final : public module::Module {
   // scale factor a1, from its energy after the second kick.
   void sources(module::World& w, const module::Interval& iv) override {
     Particles& p = w.particles();
-    const double a = iv.a1;
+    const Thermodynamics::Epoch ep = th_.epoch(iv.a1);
     const double dt = (iv.t1 - iv.t0) * th_.seconds();
     radiated_ += parallel_sum(static_cast<std::ptrdiff_t>(p.size()), [&](std::ptrdiff_t i) {
       if (p.type[i] != kGas || p.phase[i] != 0 || !(p.rho[i] > 0)) return 0.0;
-      const double e0 = th_.energy_cgs(p.u[i], a);
-      const double c = th_.cooling_coefficient(p.rho[i], a);
+      const double e0 = th_.energy_cgs(p.u[i], ep);
+      const double c = th_.cooling_coefficient(p.rho[i], ep);
       const double e1 = th_.table().cool(e0, c, p.metallicity[i], dt);
       if (e1 == e0) return 0.0;
-      const double u1 = std::min(p.u[i], th_.run_energy(e1, a));  // never heats (round-off)
+      const double u1 = std::min(p.u[i], th_.run_energy(e1, ep));  // never heats (round-off)
       const double lost = p.mass[i] * (p.u[i] - u1);
       p.u[i] = u1;
       return lost;
@@ -105,17 +105,19 @@ Thermodynamics::Thermodynamics(const module::Frame& frame, const Params& prm)
       gamma_(frame.gamma),
       comoving_(frame.comoving()) {}
 
-double Thermodynamics::energy_cgs(double u, double a) const {
-  return (comoving_ ? cosmology::physical_energy(u, a, gamma_) : u) * u_cgs_;
+Thermodynamics::Epoch Thermodynamics::epoch(double a) const {
+  Epoch ep;
+  if (comoving_) {
+    // The factors of cosmology::physical_energy and entropic_energy, evaluated once.
+    ep.to_physical = cosmology::physical_energy(1.0, a, gamma_);
+    ep.to_entropic = cosmology::entropic_energy(1.0, a, gamma_);
+    ep.a3 = a * a * a;
+  }
+  return ep;
 }
 
-double Thermodynamics::run_energy(double e, double a) const {
-  const double u = e / u_cgs_;
-  return comoving_ ? cosmology::entropic_energy(u, a, gamma_) : u;
-}
-
-double Thermodynamics::cooling_coefficient(double rho, double a) const {
-  const double r = rho * rho_cgs_ / (comoving_ ? a * a * a : 1.0);
+double Thermodynamics::cooling_coefficient(double rho, const Epoch& ep) const {
+  const double r = rho * rho_cgs_ / ep.a3;
   const double x = table_.hydrogen_fraction() / kProtonMass;
   return x * x * r;
 }

@@ -73,11 +73,11 @@ class Phases final : public module::Module {
   void at_output(module::World& w, std::size_t /*index*/, double t) override {
     if (!th_) return;
     Particles& p = w.particles();
-    const double a = frame_.a_of(t);
+    const cooling::Thermodynamics::Epoch ep = th_->epoch(frame_.a_of(t));
     const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
     for (std::ptrdiff_t i = 0; i < n; ++i)
-      p.temperature[i] = p.type[i] == kGas ? th_->temperature(p.u[i], a) : 0.0;
+      p.temperature[i] = p.type[i] == kGas ? th_->temperature(p.u[i], ep) : 0.0;
   }
   std::vector<std::string> columns() const override {
     std::vector<std::string> c = {"M_warm", "M_cold", "M_star"};

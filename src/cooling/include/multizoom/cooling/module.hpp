@@ -39,18 +39,35 @@ class Thermodynamics {
   Thermodynamics(const module::Frame& frame, const Params& prm);
   /// The table.
   const CoolingTable& table() const { return table_; }
+  /// The conversion factors of one scale factor a (1 outside comoving runs), computed once per
+  /// step for the per-particle conversions below.
+  struct Epoch {
+    double to_physical = 1.0;  ///< u = u~ to_physical (a^(-3 (gamma - 1)))
+    double to_entropic = 1.0;  ///< u~ = u to_entropic (a^(3 (gamma - 1)))
+    double a3 = 1.0;           ///< a^3 (physical density = rho / a^3)
+  };
+  /// The factors at scale factor a.
+  Epoch epoch(double a) const;
+  /// Physical specific energy [erg / g] of the run variable u.
+  double energy_cgs(double u, const Epoch& ep) const { return u * ep.to_physical * u_cgs_; }
+  /// The run variable of the physical specific energy e [erg / g].
+  double run_energy(double e, const Epoch& ep) const { return e / u_cgs_ * ep.to_entropic; }
+  /// Temperature [K] of the run variable u.
+  double temperature(double u, const Epoch& ep) const {
+    return table_.temperature(energy_cgs(u, ep));
+  }
+  /// n_H^2 / rho [1 / (g cm^3)] of internal (comoving) density rho.
+  double cooling_coefficient(double rho, const Epoch& ep) const;
   /// Physical specific energy [erg / g] of the run variable u at scale factor a.
-  double energy_cgs(double u, double a) const;
+  double energy_cgs(double u, double a) const { return energy_cgs(u, epoch(a)); }
   /// The run variable of the physical specific energy e [erg / g] at scale factor a.
-  double run_energy(double e, double a) const;
+  double run_energy(double e, double a) const { return run_energy(e, epoch(a)); }
   /// Temperature [K] of the run variable u at scale factor a.
-  double temperature(double u, double a) const { return table_.temperature(energy_cgs(u, a)); }
+  double temperature(double u, double a) const { return temperature(u, epoch(a)); }
   /// The run variable of temperature T [K] at scale factor a.
   double run_energy_of_temperature(double T, double a) const {
     return run_energy(table_.energy(T), a);
   }
-  /// n_H^2 / rho [1 / (g cm^3)] of internal (comoving) density rho at scale factor a.
-  double cooling_coefficient(double rho, double a) const;
   /// Seconds per internal time unit.
   double seconds() const { return t_s_; }
 
